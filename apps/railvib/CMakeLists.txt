@@ -1,0 +1,13 @@
+# The railvib command-line program. The Brussels T2000 case of datasets/ is compiled in as the
+# default case and as the template printed by `railvib check --template`.
+file(READ ${PROJECT_SOURCE_DIR}/datasets/brussels_t2000/case.toml RAILVIB_DEFAULT_CASE)
+configure_file(src/default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/default_case.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/datasets/brussels_t2000/case.toml)
+
+add_executable(railvib src/main.cpp src/commands.cpp)
+target_include_directories(railvib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated src)
+target_compile_definitions(railvib PRIVATE RAILVIB_VERSION="${PROJECT_VERSION}")
+target_link_libraries(railvib PRIVATE railvib::vehicle_track railvib::common CLI11::CLI11
+                      spdlog::spdlog)
+railvib_set_warnings(railvib)

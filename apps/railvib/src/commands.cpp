@@ -1,0 +1,181 @@
+#include "commands.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "default_case.hpp"
+#include "railvib/common/case_reader.hpp"
+#include "railvib/common/csv.hpp"
+#include "railvib/common/errors.hpp"
+#include "railvib/common/shared_blocks.hpp"
+#include "railvib/vehicle_track/case_blocks.hpp"
+#include "railvib/vehicle_track/receptance.hpp"
+#include "railvib/vehicle_track/track_simulation.hpp"
+#include "railvib/vehicle_track/vehicle.hpp"
+
+namespace railvib::app {
+
+namespace vt = railvib::vehicle_track;
+
+namespace {
+
+/// Top-level blocks of the shared soil part of a case (read by `check`, skipped by `track`).
+constexpr const char* kSoilBlocks[] = {"soil", "receivers", "halfspace"};
+
+CaseDocument load_case(const std::string& case_file) {
+  if (case_file.empty()) {
+    spdlog::info("no case file given: using the embedded Brussels T2000 case");
+    return CaseDocument::parse_string(kDefaultCase, kDefaultCaseName);
+  }
+  return CaseDocument::parse_file(case_file);
+}
+
+/// Reads the vehicle–track blocks; the soil blocks are left for the commands that use them.
+vt::TrackCase read_track_blocks(CaseDocument& document) {
+  CaseTable root = document.root();
+  vt::TrackCase c = vt::read_track_case(document, root);
+  for (const char* block : kSoilBlocks) root.skip(block);
+  root.reject_unknown_keys();
+  document.throw_if_errors();
+  return c;
+}
+
+void print_derived(const vt::TrackCase& c, const std::vector<SoilLayer>& layers,
+                   const std::vector<Receiver>& receivers) {
+  const auto loads = vt::static_wheel_loads_n(c.vehicle);
+  const auto modes = vt::vehicle_modes_hz(c.vehicle);
+  const double ei = c.track.rail_youngs_modulus_pa * c.track.rail_second_moment_m4;
+  const double m = c.track.rail_mass_per_length_kg_per_m;
+  const double d = c.track.sleeper_spacing_m;
+  const double pinned_pinned_hz = std::pow(std::numbers::pi / d, 2) * std::sqrt(ei / m) / (2 * std::numbers::pi);
+  const double kp = c.track.railpad_stiffness_n_per_m, kb = c.track.ballast_stiffness_n_per_m;
+  const double foundation = kp * kb / (kp + kb) / d;  // Winkler modulus [N/m²]
+  const double beta = std::pow(foundation / (4.0 * ei), 0.25);
+  std::array<double, 2> k_h{};
+  for (int w = 0; w < 2; ++w) {
+    k_h[w] = c.contact.linear_stiffness_n_per_m > 0.0
+                 ? c.contact.linear_stiffness_n_per_m
+                 : 1.5 * std::pow(c.contact.hertz_constant_n_per_m1p5, 2.0 / 3.0) * std::cbrt(loads[w]);
+  }
+  const auto contact_modes = vt::vehicle_modes_on_contact_springs_hz(c.vehicle, k_h);
+  std::printf("case: %s\n", c.title.c_str());
+  std::printf("vehicle (one rail of the symmetric model)\n");
+  std::printf("  static wheel load            front %.1f N, rear %.1f N\n", loads[0], loads[1]);
+  std::printf("  linearised contact k_H       front %.4g N/m, rear %.4g N/m\n", k_h[0], k_h[1]);
+  std::printf("  modes, wheels held           %s Hz (bounce, bogie bounce, pitch)\n",
+              fmt::format("{:.3f}", fmt::join(modes, ", ")).c_str());
+  std::printf("  modes, wheels on k_H         %s Hz\n",
+              fmt::format("{:.2f}", fmt::join(contact_modes, ", ")).c_str());
+  if (c.vehicle.speed_m_per_s > 0.0 && c.defect.kind != vt::DefectKind::none) {
+    const double t1 = (c.defect.x_m - c.vehicle.front_axle_start_x_m) / c.vehicle.speed_m_per_s;
+    std::printf("  wheels on the defect         front %.4f s, rear %.4f s\n", t1,
+                t1 + c.vehicle.wheelbase_m / c.vehicle.speed_m_per_s);
+  }
+  std::printf("track\n");
+  std::printf("  rail                         x = %.3f m to %.3f m, %d elements, %d DOFs\n",
+              c.track.sleeper_x_m(0), c.track.sleeper_x_m(c.track.sleeper_count - 1),
+              (c.track.sleeper_count - 1) * c.track.elements_per_span,
+              2 * ((c.track.sleeper_count - 1) * c.track.elements_per_span + 1) + c.track.sleeper_count);
+  std::printf("  static stiffness             %.4g N/m above a sleeper, %.4g N/m at mid-span\n",
+              vt::static_track_stiffness_n_per_m(c.track, vt::ReceptancePosition::sleeper),
+              vt::static_track_stiffness_n_per_m(c.track, vt::ReceptancePosition::midspan));
+  std::printf("  pinned-pinned frequency      %.1f Hz\n", pinned_pinned_hz);
+  std::printf("  Winkler beta, 1/beta         %.4f 1/m, %.3f m\n", beta, 1.0 / beta);
+  if (c.vehicle.speed_m_per_s > 0.0) {
+    std::printf("  sleeper-passing frequency    %.2f Hz\n", c.vehicle.speed_m_per_s / d);
+  }
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    std::printf("soil layer %zu                   %s: c_P %.1f m/s, c_S %.1f m/s\n", i,
+                std::isfinite(layers[i].thickness_m) ? fmt::format("{} m", layers[i].thickness_m).c_str()
+                                                     : "halfspace",
+                layers[i].compression_wave_speed_m_per_s(), layers[i].shear_wave_speed_m_per_s());
+  }
+  for (const auto& r : receivers) {
+    std::printf("receiver %-8s              (%.2f, %.2f, %.2f) m\n", r.name.c_str(), r.x_m, r.y_m, r.z_m);
+  }
+}
+
+void check_frequency_grid(double fmin, double fmax, double df) {
+  if (!(fmin >= 0.0) || !std::isfinite(fmin)) throw InvalidInput(fmt::format("--fmin = {}: must be >= 0 Hz", fmin));
+  if (!(df > 0.0) || !std::isfinite(df)) throw InvalidInput(fmt::format("--df = {}: must be > 0 Hz", df));
+  if (!(fmax > fmin) || !std::isfinite(fmax)) {
+    throw InvalidInput(fmt::format("--fmax = {}: must be > fmin = {} Hz", fmax, fmin));
+  }
+  if ((fmax - fmin) / df > 1e6) throw InvalidInput(fmt::format("--df = {}: gives more than 10^6 frequencies", df));
+}
+
+}  // namespace
+
+int run_check(const CheckArgs& args) {
+  if (args.print_template) {
+    std::fputs(kDefaultCase, stdout);
+    return 0;
+  }
+  CaseDocument document = load_case(args.case_file);
+  CaseTable root = document.root();
+  const vt::TrackCase c = vt::read_track_case(document, root);
+  const auto layers = read_soil_layers(root);
+  const auto receivers = read_receivers(root);
+  (void)read_halfspace_block(root);
+  root.reject_unknown_keys();
+  document.throw_if_errors();
+  print_derived(c, layers, receivers);
+  std::printf("%s: valid\n", document.source_name().c_str());
+  return 0;
+}
+
+int run_track(const TrackArgs& args) {
+  CaseDocument document = load_case(args.case_file);
+  const vt::TrackCase c = read_track_blocks(document);
+  spdlog::info("vehicle-track: {} sleepers, {} s at {:.3f} m/s, {} contact, defect '{}'",
+               c.track.sleeper_count, c.integration.duration_s, c.vehicle.speed_m_per_s,
+               vt::to_string(c.contact.law), vt::to_string(c.defect.kind));
+  const vt::TrackResult result = vt::simulate_track(c);
+  spdlog::info("integration: {}", result.integration.brief_report());
+  vt::write_track_outputs(result, c, args.out_dir);
+  const auto& s = result.summary;
+  spdlog::info("peak contact force: front {:.1f} N, rear {:.1f} N (static {:.1f} N, {:.1f} N)",
+               s.peak_contact_force_n[0], s.peak_contact_force_n[1], s.static_wheel_load_n[0],
+               s.static_wheel_load_n[1]);
+  spdlog::info("peak sleeper force: {:.1f} N at sleeper {}", s.peak_sleeper_force_n, s.peak_sleeper_index);
+  spdlog::info("wrote sleeper_forces.csv, sleepers.csv, vehicle.csv, summary.json in {}", args.out_dir);
+  return 0;
+}
+
+int run_receptance(const ReceptanceArgs& args) {
+  CaseDocument document = load_case(args.case_file);
+  vt::TrackCase c = read_track_blocks(document);
+  vt::ReceptanceOptions r = c.receptance;
+  if (args.position) {
+    if (*args.position == "midspan") {
+      r.position = vt::ReceptancePosition::midspan;
+    } else if (*args.position == "sleeper") {
+      r.position = vt::ReceptancePosition::sleeper;
+    } else {
+      throw InvalidInput(fmt::format("--position = \"{}\": must be \"midspan\" or \"sleeper\"", *args.position));
+    }
+  }
+  r.fmin_hz = args.fmin_hz.value_or(r.fmin_hz);
+  r.fmax_hz = args.fmax_hz.value_or(r.fmax_hz);
+  r.df_hz = args.df_hz.value_or(r.df_hz);
+  check_frequency_grid(r.fmin_hz, r.fmax_hz, r.df_hz);
+  const auto samples = vt::track_receptance(c.track, r.position, r.fmin_hz, r.fmax_hz, r.df_hz);
+  std::vector<double> f, re, im;
+  for (const auto& s : samples) {
+    f.push_back(s.frequency_hz);
+    re.push_back(s.receptance_m_per_n.real());
+    im.push_back(s.receptance_m_per_n.imag());
+  }
+  write_file_atomically(args.out_file, [&](std::ostream& o) {
+    write_csv(o, {"frequency_hz", "receptance_re_m_per_n", "receptance_im_m_per_n"}, {&f, &re, &im});
+  });
+  spdlog::info("receptance at {} ({} frequencies, {} to {} Hz) written to {}", vt::to_string(r.position),
+               samples.size(), r.fmin_hz, r.fmax_hz, args.out_file);
+  return 0;
+}
+
+}  // namespace railvib::app

@@ -1,0 +1,29 @@
+// The subcommands of railvib. Each returns the process exit code; errors propagate as
+// exceptions and are mapped to exit codes in main (InvalidInput 2, others 1).
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace railvib::app {
+
+struct CheckArgs {
+  std::string case_file;  ///< empty: the embedded default case
+  bool print_template = false;
+};
+struct TrackArgs {
+  std::string case_file;
+  std::string out_dir;
+};
+struct ReceptanceArgs {
+  std::string case_file;
+  std::optional<double> fmin_hz, fmax_hz, df_hz;
+  std::optional<std::string> position;
+  std::string out_file;
+};
+
+int run_check(const CheckArgs& args);
+int run_track(const TrackArgs& args);
+int run_receptance(const ReceptanceArgs& args);
+
+}  // namespace railvib::app

@@ -1,0 +1,68 @@
+// railvib: ground vibration from railway vehicles crossing track defects.
+// Exit codes: 0 success, 1 runtime or numerical error, 2 bad usage or bad input.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+#include "railvib/common/errors.hpp"
+
+int main(int argc, char** argv) {
+  using namespace railvib::app;
+  CLI::App app{"railvib: ground vibration from railway vehicles crossing track defects.\n"
+               "Without CASE, a command uses the embedded Brussels T2000 case."};
+  app.set_version_flag("--version", std::string("railvib ") + RAILVIB_VERSION);
+  app.require_subcommand(1);
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet, "Print only warnings and errors");
+
+  CheckArgs check;
+  auto* check_cmd = app.add_subcommand(
+      "check", "Validate a case file and print the derived quantities (modes, loads, stiffness)");
+  check_cmd->add_option("CASE", check.case_file, "Case file (TOML)")->check(CLI::ExistingFile);
+  check_cmd->add_flag("--template", check.print_template,
+                      "Print a commented template of a case file and exit");
+
+  TrackArgs track;
+  auto* track_cmd = app.add_subcommand(
+      "track", "Run the vehicle-track model: sleeper forces on the soil, vehicle response");
+  track_cmd->add_option("CASE", track.case_file, "Case file (TOML)")->check(CLI::ExistingFile);
+  track_cmd->add_option("--out", track.out_dir, "Output folder")->required();
+
+  ReceptanceArgs receptance;
+  auto* receptance_cmd = app.add_subcommand(
+      "receptance", "Compute the track's vertical receptance (rail displacement / force)");
+  receptance_cmd->add_option("CASE", receptance.case_file, "Case file (TOML)")->check(CLI::ExistingFile);
+  receptance_cmd->add_option("--fmin", receptance.fmin_hz, "Lowest frequency [Hz] (default: case)");
+  receptance_cmd->add_option("--fmax", receptance.fmax_hz, "Highest frequency [Hz] (default: case)");
+  receptance_cmd->add_option("--df", receptance.df_hz, "Frequency step [Hz] (default: case)");
+  receptance_cmd->add_option("--position", receptance.position,
+                             "midspan | sleeper (default: case)");
+  receptance_cmd->add_option("--out", receptance.out_file, "Output CSV file")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  spdlog::set_pattern("railvib: %v");
+  spdlog::set_level(quiet ? spdlog::level::warn : spdlog::level::info);
+  try {
+    if (*check_cmd) return run_check(check);
+    if (*track_cmd) return run_track(track);
+    if (*receptance_cmd) return run_receptance(receptance);
+  } catch (const railvib::InvalidInput& e) {
+    std::fprintf(stderr, "railvib: error: %s\n", e.what());
+    return 2;
+  } catch (const railvib::NumericalError& e) {
+    std::fprintf(stderr, "railvib: numerical failure: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "railvib: error: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}

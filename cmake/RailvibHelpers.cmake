@@ -1,0 +1,37 @@
+# Shared CMake functions of railvib: warnings per target and one function per test.
+
+# railvib_set_warnings(<target>): the warning set every railvib target is built with.
+function(railvib_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+                         -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused
+                         -Woverloaded-virtual -Wconversion -Wno-sign-conversion
+                         -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+endfunction()
+
+# railvib_add_library(<name> SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...]):
+# target railvib_<name>, alias railvib::<name>, public headers in include/.
+function(railvib_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
+  add_library(railvib_${name} STATIC ${ARG_SOURCES})
+  add_library(railvib::${name} ALIAS railvib_${name})
+  target_include_directories(railvib_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                             PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(railvib_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
+  railvib_set_warnings(railvib_${name})
+endfunction()
+
+# railvib_add_test(<name> SOURCES ... LIBS ... LABELS ... [TIMEOUT s]):
+# one GoogleTest executable registered with CTest under the given labels
+# (unit: < 1 s each; accuracy: closed-form checks < 30 s; slow: opt-in).
+function(railvib_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} railvib::test_support GTest::gtest_main)
+  railvib_set_warnings(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+                       DISCOVERY_TIMEOUT 60)
+endfunction()

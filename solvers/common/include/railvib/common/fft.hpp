@@ -1,0 +1,27 @@
+// Fourier transforms (FFTW) with the convention of DESIGN.md, scaled in this one place:
+//   X(f) = ∫ x(t) e^{−i2πft} dt  ≈  Δt Σₙ xₙ e^{−i2πkn/N},   f_k = k / (N Δt).
+#pragma once
+
+#include <complex>
+#include <vector>
+
+namespace railvib {
+
+struct Spectrum {
+  std::vector<double> frequency_hz;
+  std::vector<std::complex<double>> value;  ///< X(f_k) [unit of x · s]
+};
+
+/// One-sided transform of a real signal sampled at Δt, zero-padded to `padded_length` samples
+/// (0: no padding); the frequencies run from 0 to the Nyquist frequency.
+[[nodiscard]] Spectrum real_fourier_transform(const std::vector<double>& samples, double dt_s,
+                                              std::size_t padded_length = 0);
+
+/// The signal times a Hann window w_n = sin²(π n / (N − 1)).
+[[nodiscard]] std::vector<double> hann_windowed(const std::vector<double>& samples);
+
+/// Frequencies of the `count` largest local maxima of |X(f)| within [fmin, fmax], largest first.
+[[nodiscard]] std::vector<double> dominant_frequencies_hz(const Spectrum& spectrum, double fmin_hz,
+                                                          double fmax_hz, std::size_t count);
+
+}  // namespace railvib

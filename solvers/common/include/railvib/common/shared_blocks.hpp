@@ -1,0 +1,59 @@
+// The case-file blocks shared by several subcommands (see DESIGN.md, "Case file: shared
+// blocks"): [[soil.layers]], [[receivers]] and [halfspace]. All values SI.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "railvib/common/case_reader.hpp"
+
+namespace railvib {
+
+/// One horizontal soil layer; the last layer of a profile is the underlying halfspace.
+struct SoilLayer {
+  /// Thickness [m]; infinity for the halfspace (the last layer, which has no thickness key).
+  double thickness_m = std::numeric_limits<double>::infinity();
+  double youngs_modulus_pa = 250e6;    ///< E [Pa]; > 0
+  double poisson_ratio = 0.3;          ///< ν [-]; in [0, 0.5)
+  double density_kg_per_m3 = 1500.0;   ///< ρ [kg/m³]; > 0
+  double damping_ratio = 0.0;          ///< hysteretic β [-] (a fraction); in [0, 0.5)
+
+  /// Shear modulus G = E / (2 (1 + ν)) [Pa].
+  [[nodiscard]] double shear_modulus_pa() const;
+  /// Shear-wave speed c_S = √(G/ρ) [m/s].
+  [[nodiscard]] double shear_wave_speed_m_per_s() const;
+  /// Compression-wave speed c_P = √(E (1 − ν) / ((1 + ν)(1 − 2ν) ρ)) [m/s].
+  [[nodiscard]] double compression_wave_speed_m_per_s() const;
+};
+
+/// A point where the ground motion is wanted. Axes: x along the track, y across, z up.
+struct Receiver {
+  std::string name;  ///< letters, digits and '_' (it becomes part of CSV column names)
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double z_m = 0.0;  ///< <= 0: the ground surface is z = 0
+};
+
+/// The frequency grid and load of `railvib halfspace`.
+struct HalfspaceBlock {
+  double fmin_hz = 0.5;
+  double fmax_hz = 100.0;
+  double df_hz = 0.5;
+  std::string load = "circle";  ///< "point" | "circle" | "rectangle"
+  double load_radius_m = 0.5;
+  double load_length_m = 2.5;
+  double load_width_m = 0.3;
+  double load_angle_deg = 0.0;
+  std::optional<std::string> force_history;  ///< CSV time_s,force_n (downward positive)
+};
+
+/// Reads [[soil.layers]] from the [soil] block; empty when the case has no [soil].
+std::vector<SoilLayer> read_soil_layers(CaseTable& root);
+/// Reads every [[receivers]] entry.
+std::vector<Receiver> read_receivers(CaseTable& root);
+/// Reads [halfspace]; nullopt when absent.
+std::optional<HalfspaceBlock> read_halfspace_block(CaseTable& root);
+
+}  // namespace railvib

@@ -1,0 +1,65 @@
+#include "railvib/common/fft.hpp"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+
+namespace railvib {
+
+Spectrum real_fourier_transform(const std::vector<double>& samples, double dt_s,
+                                std::size_t padded_length) {
+  const std::size_t n = std::max(samples.size(), padded_length);
+  Spectrum s;
+  if (n == 0) return s;
+  const std::size_t bins = n / 2 + 1;
+  auto* in = static_cast<double*>(fftw_malloc(sizeof(double) * n));
+  auto* out = static_cast<fftw_complex*>(fftw_malloc(sizeof(fftw_complex) * bins));
+  std::unique_ptr<double, decltype(&fftw_free)> in_owner(in, fftw_free);
+  std::unique_ptr<fftw_complex, decltype(&fftw_free)> out_owner(out, fftw_free);
+  if (!in || !out) throw std::bad_alloc();
+  // FFTW_ESTIMATE plans do not touch the input; plan creation is not thread-safe in FFTW 3.
+  fftw_plan plan = fftw_plan_dft_r2c_1d(static_cast<int>(n), in, out, FFTW_ESTIMATE);
+  if (!plan) throw std::runtime_error("fftw_plan_dft_r2c_1d failed");
+  std::fill(in, in + n, 0.0);
+  std::copy(samples.begin(), samples.end(), in);
+  fftw_execute(plan);
+  fftw_destroy_plan(plan);
+  s.frequency_hz.resize(bins);
+  s.value.resize(bins);
+  for (std::size_t k = 0; k < bins; ++k) {
+    s.frequency_hz[k] = static_cast<double>(k) / (static_cast<double>(n) * dt_s);
+    s.value[k] = dt_s * std::complex<double>(out[k][0], out[k][1]);  // FFTW is unnormalised
+  }
+  return s;
+}
+
+std::vector<double> hann_windowed(const std::vector<double>& samples) {
+  std::vector<double> w(samples);
+  const double n = static_cast<double>(samples.size());
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const double s = std::sin(std::numbers::pi * static_cast<double>(i) / std::max(n - 1.0, 1.0));
+    w[i] *= s * s;
+  }
+  return w;
+}
+
+std::vector<double> dominant_frequencies_hz(const Spectrum& s, double fmin_hz, double fmax_hz,
+                                            std::size_t count) {
+  std::vector<std::pair<double, double>> peaks;  // (|X|, f)
+  for (std::size_t k = 1; k + 1 < s.value.size(); ++k) {
+    const double f = s.frequency_hz[k];
+    if (f < fmin_hz || f > fmax_hz) continue;
+    const double a = std::abs(s.value[k]);
+    if (a > std::abs(s.value[k - 1]) && a >= std::abs(s.value[k + 1])) peaks.emplace_back(a, f);
+  }
+  std::sort(peaks.begin(), peaks.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  std::vector<double> result;
+  for (std::size_t i = 0; i < std::min(count, peaks.size()); ++i) result.push_back(peaks[i].second);
+  return result;
+}
+
+}  // namespace railvib
