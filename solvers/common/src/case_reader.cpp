@@ -65,7 +65,12 @@ std::size_t line_of(const toml::node& node) { return node.source().begin.line; }
 std::string describe_value(const toml::node& node) {
   if (auto v = node.as_string()) return fmt::format("\"{}\"", v->get());
   if (auto v = node.as_integer()) return fmt::format("{}", v->get());
-  if (auto v = node.as_floating_point()) return fmt::format("{}", v->get());
+  if (auto v = node.as_floating_point()) {
+    // fmt writes 100.0 as "100", which reads as a TOML integer; keep the float visible.
+    std::string text = fmt::format("{}", v->get());
+    if (text.find_first_not_of("+-0123456789") == std::string::npos) text += ".0";
+    return text;
+  }
   if (auto v = node.as_boolean()) return v->get() ? "true" : "false";
   if (node.is_table()) return "a table";
   if (node.is_array()) return "an array";

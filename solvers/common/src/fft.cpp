@@ -48,7 +48,7 @@ std::vector<double> hann_windowed(const std::vector<double>& samples) {
 }
 
 std::vector<double> dominant_frequencies_hz(const Spectrum& s, double fmin_hz, double fmax_hz,
-                                            std::size_t count) {
+                                            std::size_t count, double exclusion_ratio) {
   std::vector<std::pair<double, double>> peaks;  // (|X|, f)
   for (std::size_t k = 1; k + 1 < s.value.size(); ++k) {
     const double f = s.frequency_hz[k];
@@ -58,7 +58,13 @@ std::vector<double> dominant_frequencies_hz(const Spectrum& s, double fmin_hz, d
   }
   std::sort(peaks.begin(), peaks.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
   std::vector<double> result;
-  for (std::size_t i = 0; i < std::min(count, peaks.size()); ++i) result.push_back(peaks[i].second);
+  for (const auto& [amplitude, f] : peaks) {
+    if (result.size() == count) break;
+    const bool near_a_larger_one = std::any_of(result.begin(), result.end(), [&, f = f](double taken) {
+      return std::abs(f - taken) < exclusion_ratio * taken;
+    });
+    if (!near_a_larger_one) result.push_back(f);
+  }
   return result;
 }
 

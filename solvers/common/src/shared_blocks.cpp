@@ -80,9 +80,11 @@ std::optional<HalfspaceBlock> read_halfspace_block(CaseTable& root) {
   h.fmin_hz = t->required_number("fmin_hz", Bounds::non_negative());
   h.fmax_hz = t->required_number("fmax_hz", Bounds::positive());
   h.df_hz = t->required_number("df_hz", Bounds::positive());
-  if (h.fmax_hz <= h.fmin_hz) {
+  // Cross-checked only with valid values: a rejected fmax_hz or df_hz is replaced by 0.
+  const bool fmax_valid = h.fmax_hz > 0.0;
+  if (fmax_valid && h.fmax_hz <= h.fmin_hz) {
     t->error("fmax_hz", fmt::format("= {}: must be > fmin_hz = {}", h.fmax_hz, h.fmin_hz));
-  } else if ((h.fmax_hz - h.fmin_hz) / h.df_hz > 1e6) {
+  } else if (fmax_valid && h.df_hz > 0.0 && (h.fmax_hz - h.fmin_hz) / h.df_hz > 1e6) {
     t->error("df_hz", fmt::format("= {}: gives more than 10^6 frequencies", h.df_hz));
   }
   h.load = t->required_choice("load", {"point", "circle", "rectangle"});

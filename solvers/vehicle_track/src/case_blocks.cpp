@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <initializer_list>
 
 #include "railvib/common/csv.hpp"
 #include "railvib/common/errors.hpp"
@@ -74,6 +75,7 @@ TrackModel read_track(CaseTable& t) {
   m.railpad_damping_n_s_per_m = t.required_number("railpad_damping_n_s_per_m", Bounds::non_negative());
   m.ballast_stiffness_n_per_m = t.required_number("ballast_stiffness_n_per_m", Bounds::positive());
   m.ballast_damping_n_s_per_m = t.required_number("ballast_damping_n_s_per_m", Bounds::non_negative());
+  m.rail_damping_ratio = t.number("rail_damping_ratio", 0.01, Bounds::closed(0.0, 0.2));
   m.rails_per_sleeper = static_cast<int>(t.integer("rails_per_sleeper", 2, 1, 2));
   t.reject_unknown_keys();
   return m;
@@ -113,24 +115,48 @@ void read_profile(const std::filesystem::path& path, DefectModel& d) {
   }
 }
 
+/// Records an error for each of `keys` present in the defect block although `kind` does not use
+/// it (rather than calling a documented key unknown).
+void reject_unused_defect_keys(CaseTable& t, const std::string& kind,
+                               std::initializer_list<const char*> keys) {
+  for (const char* key : keys) {
+    if (t.has(key)) {
+      t.error(key, fmt::format("is not used with kind = \"{}\": remove it", kind));
+    }
+    t.skip(key);
+  }
+}
+
 DefectModel read_defect(CaseDocument& document, CaseTable& t) {
   DefectModel d;
+  const std::size_t errors_before = document.errors().size();
   const std::string kind =
       t.required_choice("kind", {"none", "step", "bump", "dipped_joint", "measured"});
+  const bool kind_valid = document.errors().size() == errors_before;
   d.wheel_radius_filter = t.boolean("wheel_radius_filter", false);
-  if (kind == "none") {
+  if (!kind_valid) {
+    // Without a valid kind the other keys cannot be checked; the kind's error says it all.
     d.kind = DefectKind::none;
+    for (const char* key : {"x_m", "height_m", "length_m", "profile_csv"}) t.skip(key);
+  } else if (kind == "none") {
+    d.kind = DefectKind::none;
+    reject_unused_defect_keys(t, kind, {"x_m", "height_m", "length_m", "profile_csv"});
   } else if (kind == "measured") {
     d.kind = DefectKind::measured;
+    reject_unused_defect_keys(t, kind, {"x_m", "height_m", "length_m"});
     const std::string file = t.required_string("profile_csv");
     if (!file.empty()) {
       try {
         read_profile(document.resolve(file), d);
+        // The profile's extent is the defect's: start x_m and length_m.
+        d.x_m = d.profile_x_m.front();
+        d.length_m = d.profile_x_m.back() - d.profile_x_m.front();
       } catch (const InvalidInput& e) {
         t.error("profile_csv", fmt::format("= \"{}\": {}", file, e.what()));
       }
     }
   } else {
+    reject_unused_defect_keys(t, kind, {"profile_csv"});
     d.kind = kind == "step" ? DefectKind::step
              : kind == "bump" ? DefectKind::bump
                               : DefectKind::dipped_joint;
@@ -151,7 +177,8 @@ IntegrationOptions read_simulation(CaseTable& t) {
   IntegrationOptions o;
   o.duration_s = t.required_number("duration_s", Bounds::left_open(0.0, 100.0));
   o.output_step_s = t.number("output_step_s", 1e-4, Bounds::left_open(0.0, 1.0));
-  if (o.output_step_s > o.duration_s) {
+  // Compared only with a valid duration: a rejected one is replaced by 0.
+  if (o.duration_s > 0.0 && o.output_step_s > o.duration_s) {
     t.error("output_step_s", fmt::format("= {}: must be <= duration_s = {}", o.output_step_s, o.duration_s));
   }
   o.relative_tolerance = t.number("relative_tolerance", 1e-4, Bounds::closed(1e-12, 1e-2));
@@ -196,11 +223,11 @@ void check_layout(CaseTable& root, const TrackCase& c) {
         "inside the rail; raise track.sleeper_count or move vehicle.front_axle_start_x_m",
         rail_start, rail_end, rear_start, front_end));
   }
-  if (c.defect.kind == DefectKind::step || c.defect.kind == DefectKind::bump ||
-      c.defect.kind == DefectKind::dipped_joint) {
+  if (c.defect.kind != DefectKind::none) {
     if (c.defect.x_m < rail_start || c.defect.x_m + c.defect.length_m > rail_end) {
-      root.error("defect", fmt::format("at x = {} m does not lie on the rail ({:.3f} m to {:.3f} m)",
-                                       c.defect.x_m, rail_start, rail_end));
+      root.error("defect", fmt::format(
+          "from x = {} m to {} m does not lie on the rail ({:.3f} m to {:.3f} m)", c.defect.x_m,
+          c.defect.x_m + c.defect.length_m, rail_start, rail_end));
     }
   }
 }

@@ -183,7 +183,8 @@ Eigen::VectorXd CoupledSystem::static_equilibrium(double t) const {
     const Eigen::VectorXd correction = lu.solve(residual);
     q -= correction;
     last_correction = correction.lpNorm<Eigen::Infinity>();
-    if (last_correction <= 1e-15 + 1e-12 * q.lpNorm<Eigen::Infinity>()) return q;
+    // Converged when the correction is at the level of the solve's rounding (1e-9 of |q|).
+    if (last_correction <= 1e-15 + 1e-9 * q.lpNorm<Eigen::Infinity>()) return q;
   }
   throw NumericalError(fmt::format(
       "static equilibrium did not converge in {} Newton iterations (last correction {:.3g} m); "

@@ -115,7 +115,9 @@ TrackResult simulate_track(const TrackCase& c) {
     std::size_t padded = 1;
     while (padded < 8 * motor.size()) padded *= 2;
     const Spectrum spectrum = real_fourier_transform(hann_windowed(motor), c.integration.output_step_s, padded);
-    s.motor_acceleration_dominant_frequencies_hz = dominant_frequencies_hz(spectrum, 0.5, 1000.0, 5);
+    // Peaks closer than 25 % to a larger one are fringes of the same resonance (two impacts
+    // 0.2 s apart ripple the spectrum every 5 Hz).
+    s.motor_acceleration_dominant_frequencies_hz = dominant_frequencies_hz(spectrum, 0.5, 1000.0, 5, 0.25);
   }
   return r;
 }

@@ -3,11 +3,17 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "railvib/common/errors.hpp"
 
 namespace railvib::vehicle_track {
+
+double TrackModel::pinned_pinned_rad_per_s() const {
+  const double ratio = std::numbers::pi / sleeper_spacing_m;
+  return ratio * ratio * std::sqrt(rail_youngs_modulus_pa * rail_second_moment_m4 / rail_mass_per_length_kg_per_m);
+}
 
 std::array<double, 4> hermite_shape(double xi, double h) {
   const double xi2 = xi * xi;
@@ -36,6 +42,7 @@ TrackStructure::TrackStructure(const TrackModel& model) : model_(model) {
                            {-13 * h, -3 * h * h, -22 * h, 4 * h * h}};
   const double k_scale = ei / (h * h * h);
   const double m_scale = mr * h / 420.0;
+  const double c_scale = 2.0 * model.rail_damping_ratio / model.pinned_pinned_rad_per_s() * k_scale;
 
   std::vector<Eigen::Triplet<double>> k_entries, m_entries, c_entries;
   for (int e = 0; e < ne; ++e) {
@@ -44,6 +51,7 @@ TrackStructure::TrackStructure(const TrackModel& model) : model_(model) {
       for (int b = 0; b < 4; ++b) {
         k_entries.emplace_back(dofs[a], dofs[b], k_scale * ke[a][b]);
         m_entries.emplace_back(dofs[a], dofs[b], m_scale * me[a][b]);
+        if (c_scale > 0.0) c_entries.emplace_back(dofs[a], dofs[b], c_scale * ke[a][b]);
       }
     }
   }

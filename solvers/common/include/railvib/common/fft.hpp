@@ -21,7 +21,10 @@ struct Spectrum {
 [[nodiscard]] std::vector<double> hann_windowed(const std::vector<double>& samples);
 
 /// Frequencies of the `count` largest local maxima of |X(f)| within [fmin, fmax], largest first.
+/// A maximum closer than exclusion_ratio·f to a larger one already taken is skipped, so that the
+/// fringes of one broad resonance do not stand for several (0: every local maximum counts).
 [[nodiscard]] std::vector<double> dominant_frequencies_hz(const Spectrum& spectrum, double fmin_hz,
-                                                          double fmax_hz, std::size_t count);
+                                                          double fmax_hz, std::size_t count,
+                                                          double exclusion_ratio = 0.0);
 
 }  // namespace railvib

@@ -30,7 +30,7 @@ struct VehicleModel {
   double secondary_stiffness_n_per_m = 9.94e5;  ///< k_2 per bogie [N/m]
   double secondary_damping_n_s_per_m = 3.65e4;  ///< c_2 per bogie [N s/m]
   double wheel_radius_m = 0.34;                 ///< R_w, for geometric filtering [m]
-  double front_axle_start_x_m = -0.858;         ///< x of the front axle at t = 0 [m]
+  double front_axle_start_x_m = -0.8583;         ///< x of the front axle at t = 0 [m]
   double gravity_m_per_s2 = 9.81;               ///< g [m/s²]
 };
 
@@ -48,9 +48,15 @@ struct TrackModel {
   double railpad_damping_n_s_per_m = 7.5e4;         ///< c_p per rail seat [N s/m]
   double ballast_stiffness_n_per_m = 1.3775e8;      ///< k_b per half sleeper [N/m]
   double ballast_damping_n_s_per_m = 5.88e4;        ///< c_b per half sleeper [N s/m]
+  /// Rail damping ratio ζ_r at the pinned–pinned frequency ω_pp, as stiffness-proportional
+  /// damping C_rail = (2 ζ_r / ω_pp) K_rail, so ζ(ω) = ζ_r ω / ω_pp [-]; 0.01 ≈ loss factor 0.02.
+  double rail_damping_ratio = 0.01;
   /// Each sleeper carries this many rail seats (2: both rails of a symmetric track); the
   /// sleeper force on the soil is this times the ballast force of the modelled half sleeper.
   int rails_per_sleeper = 2;
+
+  /// Pinned–pinned angular frequency ω_pp = (π/d)² √(EI/m) [rad/s].
+  [[nodiscard]] double pinned_pinned_rad_per_s() const;
 
   [[nodiscard]] double sleeper_x_m(int k) const {
     return (k - sleeper_count / 2) * sleeper_spacing_m;
@@ -85,7 +91,7 @@ struct DefectModel {
   std::vector<double> profile_x_m;       ///< measured profile abscissae (increasing) [m]
   std::vector<double> profile_height_m;  ///< measured heights (up positive) [m]
   /// Replace h(x) by the path of the lowest point of a wheel of radius R_w rolling on it.
-  bool wheel_radius_filter = false;
+  bool wheel_radius_filter = true;
 };
 
 /// Numerics of the time integration (SUNDIALS IDA, variable-order BDF).

@@ -1,6 +1,7 @@
 // Finite-element model of the ballasted track (one rail):
 //   Euler–Bernoulli rail, 2-node Hermite elements (w, θ = dw/dx per node), N_n per span,
-//   consistent mass m_r h/420 [...] and stiffness EI/h³ [...] (docs/theory.md §2);
+//   consistent mass m_r h/420 [...] and stiffness EI/h³ [...] (docs/theory.md §2), rail damping
+//   (2 ζ_r / ω_pp) times the rail stiffness;
 //   at each sleeper: railpad (k_p, c_p) from the rail node to the sleeper mass m_s, ballast
 //   (k_b, c_b) from the sleeper to a rigid base. The rail ends at the first and last sleeper
 //   and is free there.

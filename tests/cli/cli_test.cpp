@@ -1,0 +1,276 @@
+// The railvib program, run as a user runs it: help, exit codes (0 success, 2 bad usage or bad
+// input), error messages on stderr naming the key, the receptance CSV contract, and the outputs
+// of `railvib track`, which a later failed run must leave byte-identical.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "railvib/common/csv.hpp"
+#include "railvib_test.hpp"
+
+namespace railvib {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+using ::testing::IsEmpty;
+using ::testing::StartsWith;
+
+/// Exit codes of railvib (apps/railvib/src/main.cpp).
+constexpr int kSuccess = 0;
+constexpr int kBadInput = 2;
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+/// The CSV outputs carry 10 significant digits: 5e-10 relative.
+constexpr double kTenDigitTolerance = 5e-10;
+
+/// The names of the entries of `dir`, sorted.
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// `path` in single quotes for the shell (test paths contain no quote).
+std::string quoted(const fs::path& path) {
+  // Appended piecewise: "'" + std::string trips GCC 12's false -Wrestrict (PR 105329).
+  std::string text(1, '\'');
+  text.append(path.string()).push_back('\'');
+  return text;
+}
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;  ///< stdout
+  std::string err;  ///< stderr
+};
+
+/// Runs `railvib <arguments>` through the shell, capturing stdout and stderr in `dir`.
+RunResult run(const std::string& arguments, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt";
+  const fs::path err = dir / "stderr.txt";
+  const std::string command = quoted(RAILVIB_EXE) + " " + arguments + " > " + quoted(out) +
+                              " 2> " + quoted(err);
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+/// `text` with the line that sets `key` replaced by "key = value"; a failed test when no line
+/// starts with "key ".
+std::string with_key(std::string text, const std::string& key, const std::string& value) {
+  std::size_t at = text.find('\n' + key + " ");
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no line sets " << key;
+    return text;
+  }
+  ++at;
+  const std::size_t end = text.find('\n', at);
+  return text.replace(at, end - at, key + " = " + value);
+}
+
+/// The shipped case.
+std::string shipped_case() { return read_text(test::default_case_path()); }
+
+/// The shipped case cut to 0.05 s with the front axle starting 0.2 m before the 1 mm step at
+/// x = 0, so that it crosses the step at 0.024 s: a run of a fraction of a second.
+std::string short_case() {
+  return with_key(with_key(shipped_case(), "duration_s", "0.05"), "front_axle_start_x_m", "-0.2");
+}
+
+TEST(Cli, HelpOfEveryCommandExitsZero) {
+  const fs::path dir = test::temporary_folder("cli_help");
+  const RunResult main_help = run("--help", dir);
+  EXPECT_EQ(main_help.exit_code, kSuccess) << main_help.err;
+  EXPECT_THAT(main_help.out, AllOf(HasSubstr("check"), HasSubstr("track"), HasSubstr("receptance")));
+  for (const char* command : {"check", "track", "receptance"}) {
+    const RunResult r = run(std::string(command) + " --help", dir);
+    EXPECT_EQ(r.exit_code, kSuccess) << command << ": " << r.err;
+    EXPECT_THAT(r.out, HasSubstr("CASE")) << command;
+  }
+  EXPECT_THAT(run("track --help", dir).out, HasSubstr("--out"));
+  EXPECT_THAT(run("receptance --help", dir).out,
+              AllOf(HasSubstr("--fmin"), HasSubstr("--fmax"), HasSubstr("--df"),
+                    HasSubstr("--position")));
+  EXPECT_THAT(run("check --help", dir).out, HasSubstr("--template"));
+}
+
+TEST(Cli, BadUsageExitsTwo) {
+  const fs::path dir = test::temporary_folder("cli_usage");
+  EXPECT_EQ(run("", dir).exit_code, kBadInput);                        // no subcommand
+  EXPECT_EQ(run("frobnicate", dir).exit_code, kBadInput);              // unknown subcommand
+  EXPECT_EQ(run("track " + quoted(test::default_case_path()), dir).exit_code,
+            kBadInput);                                                // --out is required
+  EXPECT_EQ(run("check --no-such-flag", dir).exit_code, kBadInput);
+}
+
+TEST(Cli, CheckOfTheShippedCaseExitsZero) {
+  const fs::path dir = test::temporary_folder("cli_check");
+  const RunResult r = run("check " + quoted(test::default_case_path()), dir);
+  EXPECT_EQ(r.exit_code, kSuccess) << r.err;
+  EXPECT_THAT(r.out, AllOf(HasSubstr("static wheel load"), HasSubstr("soil layer 0"),
+                           HasSubstr("receiver R2"),
+                           HasSubstr(test::default_case_path().string() + ": valid")));
+  EXPECT_THAT(r.err, IsEmpty());
+}
+
+TEST(Cli, TemplateIsTheShippedCaseAndAValidCase) {
+  const fs::path dir = test::temporary_folder("cli_template");
+  const RunResult t = run("check --template", dir);
+  ASSERT_EQ(t.exit_code, kSuccess) << t.err;
+  EXPECT_EQ(t.out, shipped_case());
+  write_text(dir / "my_case.toml", t.out);
+  const RunResult r = run("check " + quoted(dir / "my_case.toml"), dir);
+  EXPECT_EQ(r.exit_code, kSuccess) << r.err;
+  EXPECT_THAT(r.out, HasSubstr((dir / "my_case.toml").string() + ": valid"));
+}
+
+TEST(Cli, UnknownKeyExitsTwoAndStderrNamesTheKey) {
+  const fs::path dir = test::temporary_folder("cli_unknown_key");
+  write_text(dir / "case.toml",
+             with_key(shipped_case(), "sleeper_count", "100\nsleeper_spacng_m = 0.6"));
+  const std::string check = "check " + quoted(dir / "case.toml");
+  const std::string track = "track " + quoted(dir / "case.toml") + " --out " + quoted(dir / "out");
+  for (const std::string& command : {check, track}) {
+    const RunResult r = run(command, dir);
+    EXPECT_EQ(r.exit_code, kBadInput) << command;
+    EXPECT_THAT(r.err, AllOf(StartsWith("railvib: error: "),
+                             HasSubstr("unknown key 'track.sleeper_spacng_m'; did you mean "
+                                       "'sleeper_spacing_m'?")))
+        << command;
+  }
+}
+
+TEST(Cli, BadValueExitsTwoAndStderrNamesTheKeyAndAllProblems) {
+  const fs::path dir = test::temporary_folder("cli_bad_value");
+  const std::string text =
+      with_key(with_key(shipped_case(), "sleeper_count", "2"), "poisson_ratio", "0.5");
+  write_text(dir / "case.toml", text);
+  const RunResult r = run("check " + quoted(dir / "case.toml"), dir);
+  EXPECT_EQ(r.exit_code, kBadInput);
+  EXPECT_THAT(r.err, AllOf(HasSubstr("case.toml:"),
+                           HasSubstr("'track.sleeper_count' = 2: must be an integer in "
+                                     "[5, 100000]"),
+                           HasSubstr("'soil.layers[0].poisson_ratio' = 0.5: must be a finite "
+                                     "number in [0, 0.5)")));
+}
+
+TEST(Cli, MissingCaseFileExitsTwo) {
+  const fs::path dir = test::temporary_folder("cli_missing_case");
+  const fs::path absent = dir / "absent.toml";
+  const RunResult check = run("check " + quoted(absent), dir);
+  EXPECT_EQ(check.exit_code, kBadInput);
+  EXPECT_THAT(check.err, HasSubstr(absent.string()));
+  EXPECT_EQ(run("track " + quoted(absent) + " --out " + quoted(dir / "out"), dir).exit_code,
+            kBadInput);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(Cli, ReceptanceWithANegativeStepExitsTwo) {
+  const fs::path dir = test::temporary_folder("cli_receptance_bad");
+  const RunResult r = run("receptance " + quoted(test::default_case_path()) +
+                              " --df -1 --out " + quoted(dir / "r.csv"),
+                          dir);
+  EXPECT_EQ(r.exit_code, kBadInput);
+  EXPECT_THAT(r.err, HasSubstr("--df = -1: must be > 0 Hz"));
+  EXPECT_FALSE(fs::exists(dir / "r.csv"));
+  const RunResult inverted = run("receptance " + quoted(test::default_case_path()) +
+                                     " --fmin 100 --fmax 50 --out " + quoted(dir / "r.csv"),
+                                 dir);
+  EXPECT_EQ(inverted.exit_code, kBadInput);
+  EXPECT_THAT(inverted.err, HasSubstr("--fmax = 50: must be > fmin = 100 Hz"));
+  const RunResult position = run("receptance " + quoted(test::default_case_path()) +
+                                     " --position rail --out " + quoted(dir / "r.csv"),
+                                 dir);
+  EXPECT_EQ(position.exit_code, kBadInput);
+  EXPECT_THAT(position.err, HasSubstr("--position = \"rail\""));
+}
+
+TEST(Cli, ReceptanceWritesTheCsvContract) {
+  const fs::path dir = test::temporary_folder("cli_receptance");
+  const fs::path csv = dir / "receptance.csv";
+  const RunResult r = run("receptance " + quoted(test::default_case_path()) +
+                              " --fmin 10 --fmax 100 --df 10 --position sleeper --out " +
+                              quoted(csv),
+                          dir);
+  ASSERT_EQ(r.exit_code, kSuccess) << r.err;
+  const std::string text = read_text(csv);
+  EXPECT_THAT(text, StartsWith("frequency_hz,receptance_re_m_per_n,receptance_im_m_per_n\n"));
+  const CsvTable table = read_csv(csv, {});
+  EXPECT_THAT(table.header,
+              ElementsAre("frequency_hz", "receptance_re_m_per_n", "receptance_im_m_per_n"));
+  ASSERT_EQ(table.row_count(), 10u);
+  for (std::size_t i = 0; i < table.row_count(); ++i) {
+    EXPECT_DOUBLE_EQ(table.columns[0][i], 10.0 * static_cast<double>(i + 1));
+    // Below the track resonance the rail moves with the force: a positive real part.
+    EXPECT_GT(table.columns[1][i], 0.0) << "row " << i;
+  }
+  EXPECT_THAT(entries(dir), ElementsAre("receptance.csv"));  // no temporary left
+}
+
+TEST(Cli, TrackWritesItsOutputsAndAFailedRunLeavesThemIntact) {
+  const fs::path dir = test::temporary_folder("cli_track");
+  const fs::path out = dir / "run";
+  write_text(dir / "short.toml", short_case());
+  const RunResult r = run("track " + quoted(dir / "short.toml") + " --out " + quoted(out), dir);
+  ASSERT_EQ(r.exit_code, kSuccess) << r.err;
+
+  const std::vector<std::string> files{"sleeper_forces.csv", "sleepers.csv", "summary.json",
+                                       "vehicle.csv"};
+  EXPECT_EQ(entries(out), files);  // the four outputs and no temporary
+
+  // The file contracts: sleeper k at x_k = (k − 50) 0.6 m, one force column per sleeper.
+  const CsvTable sleepers = read_csv(out / "sleepers.csv", {"index", "x_m"});
+  ASSERT_EQ(sleepers.row_count(), 100u);
+  EXPECT_DOUBLE_EQ(sleepers.column("x_m")[0], -30.0);
+  EXPECT_DOUBLE_EQ(sleepers.column("x_m")[50], 0.0);
+  const CsvTable forces = read_csv(out / "sleeper_forces.csv", {"time_s", "s000_n", "s099_n"});
+  EXPECT_EQ(forces.header.size(), 101u);
+  ASSERT_GT(forces.row_count(), 1u);
+  EXPECT_TRUE(test::is_close(forces.column("time_s").back(), 0.05, kTenDigitTolerance, 0.0));
+  EXPECT_THAT(read_text(out / "summary.json"), HasSubstr("\"peak_contact_force_n\""));
+  EXPECT_THAT(read_text(out / "vehicle.csv"), StartsWith("time_s,"));
+
+  std::vector<std::string> before;
+  for (const auto& f : files) before.push_back(read_text(out / f));
+
+  // A second run with bad input fails and leaves every earlier output as it was.
+  write_text(dir / "bad.toml", with_key(short_case(), "duration_s", "-1.0"));
+  const RunResult bad = run("track " + quoted(dir / "bad.toml") + " --out " + quoted(out), dir);
+  EXPECT_EQ(bad.exit_code, kBadInput);
+  EXPECT_THAT(bad.err, HasSubstr("'simulation.duration_s' = -1.0"));
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    EXPECT_TRUE(read_text(out / files[i]) == before[i]) << files[i] << " changed";
+  }
+  EXPECT_EQ(entries(out), files);
+}
+
+}  // namespace
+}  // namespace railvib
