@@ -29,6 +29,17 @@ TEST(Contact, LinearLawIsTheHertzTangentAtTheStaticLoad) {
   EXPECT_TRUE(is_close(reference.linear_stiffness_n_per_m(), 0.907e9, 2e-3, 0.0));
 }
 
+TEST(Contact, ControlTangentWithoutTheFactorOneAndAHalfIsDetected) {
+  ContactModel model;
+  model.law = ContactLaw::hertz;
+  const double p0 = 30e3;
+  const WheelRailContact hertz(model, p0);
+  const double d0 = hertz.static_approach_m();
+  const double slope = (hertz.evaluate(1.0001 * d0).force_n - hertz.evaluate(0.9999 * d0).force_n) / (2e-4 * d0);
+  const double wrong = std::pow(model.hertz_constant_n_per_m1p5, 2.0 / 3.0) * std::cbrt(p0);  // 1.5 dropped
+  EXPECT_FALSE(is_close(wrong, slope, 0.1, 0.0));
+}
+
 TEST(Contact, HertzLosesContactAndLinearDoesNot) {
   ContactModel model;
   model.law = ContactLaw::hertz;

@@ -112,6 +112,9 @@ void check_frequency_grid(double fmin, double fmax, double df) {
 
 int run_check(const CheckArgs& args) {
   if (args.print_template) {
+    if (!args.case_file.empty()) {
+      throw InvalidInput(fmt::format("check --template takes no CASE (got \"{}\")", args.case_file));
+    }
     std::fputs(kDefaultCase, stdout);
     return 0;
   }

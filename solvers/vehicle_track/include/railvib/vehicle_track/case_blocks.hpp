@@ -14,8 +14,4 @@ namespace railvib::vehicle_track {
 /// document.throw_if_errors() afterwards.
 TrackCase read_track_case(CaseDocument& document, CaseTable& root);
 
-/// The top-level blocks read by read_track_case.
-inline constexpr const char* kTrackCaseBlocks[] = {"title",  "vehicle",    "track",     "contact",
-                                                   "defect", "simulation", "receptance"};
-
 }  // namespace railvib::vehicle_track
