@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what railvib needs from Debian 12's archive (only what is missing; quiet when
 # nothing is), then configures and builds the release preset. Safe to run again and again.
-# Usage: bash scripts/setup.sh        (sourced by scripts/run.sh and scripts/test.sh)
+# Usage: bash scripts/setup.sh        (run by scripts/run.sh and scripts/test.sh)
 set -euo pipefail
 
 packages=(
@@ -19,11 +19,10 @@ for p in "${packages[@]}"; do
 done
 if ((${#missing[@]})); then
   echo "railvib setup: installing ${missing[*]}"
-  sudo_cmd=()
-  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
-  export DEBIAN_FRONTEND=noninteractive
-  "${sudo_cmd[@]}" apt-get update -qq >/dev/null
-  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  as_root=(env DEBIAN_FRONTEND=noninteractive)
+  if [ "$(id -u)" -ne 0 ]; then as_root=(sudo env DEBIAN_FRONTEND=noninteractive); fi
+  "${as_root[@]}" apt-get update -qq >/dev/null
+  "${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

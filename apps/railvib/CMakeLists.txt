@@ -5,7 +5,15 @@ configure_file(src/default_case.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/def
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${PROJECT_SOURCE_DIR}/datasets/brussels_t2000/case.toml)
 
+set(RAILVIB_GIT_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/git_revision.hpp)
+add_custom_target(railvib_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${RAILVIB_GIT_HEADER}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitRevision.cmake
+  BYPRODUCTS ${RAILVIB_GIT_HEADER}
+  COMMENT "" VERBATIM)
+
 add_executable(railvib src/main.cpp src/commands.cpp)
+add_dependencies(railvib railvib_git_revision)
 target_include_directories(railvib PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated src)
 target_compile_definitions(railvib PRIVATE RAILVIB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(railvib PRIVATE railvib::vehicle_track railvib::common CLI11::CLI11

@@ -242,9 +242,9 @@ TEST(Cli, TrackWritesItsOutputsAndAFailedRunLeavesThemIntact) {
   const RunResult r = run("track " + quoted(dir / "short.toml") + " --out " + quoted(out), dir);
   ASSERT_EQ(r.exit_code, kSuccess) << r.err;
 
-  const std::vector<std::string> files{"sleeper_forces.csv", "sleepers.csv", "summary.json",
+  const std::vector<std::string> files{"run.json", "sleeper_forces.csv", "sleepers.csv", "summary.json",
                                        "vehicle.csv"};
-  EXPECT_EQ(entries(out), files);  // the four outputs and no temporary
+  EXPECT_EQ(entries(out), files);  // the five outputs and no temporary
 
   // The file contracts: sleeper k at x_k = (k − 50) 0.6 m, one force column per sleeper.
   const CsvTable sleepers = read_csv(out / "sleepers.csv", {"index", "x_m"});

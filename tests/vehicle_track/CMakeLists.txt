@@ -4,7 +4,7 @@ railvib_add_test(vehicle_track_unit_tests
   LABELS unit)
 
 railvib_add_test(vehicle_track_accuracy_tests
-  SOURCES static_receptance_test.cpp integration_test.cpp
+  SOURCES static_receptance_test.cpp integration_test.cpp jacobian_start_test.cpp
   LIBS railvib::vehicle_track
   LABELS accuracy)
 

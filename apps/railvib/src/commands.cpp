@@ -3,16 +3,20 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 
 #include "default_case.hpp"
+#include "git_revision.hpp"
 #include "railvib/common/case_reader.hpp"
 #include "railvib/common/csv.hpp"
 #include "railvib/common/errors.hpp"
 #include "railvib/common/shared_blocks.hpp"
 #include "railvib/vehicle_track/case_blocks.hpp"
+#include "railvib/vehicle_track/contact.hpp"
 #include "railvib/vehicle_track/receptance.hpp"
 #include "railvib/vehicle_track/track_simulation.hpp"
 #include "railvib/vehicle_track/vehicle.hpp"
@@ -49,18 +53,13 @@ void print_derived(const vt::TrackCase& c, const std::vector<SoilLayer>& layers,
   const auto loads = vt::static_wheel_loads_n(c.vehicle);
   const auto modes = vt::vehicle_modes_hz(c.vehicle);
   const double ei = c.track.rail_youngs_modulus_pa * c.track.rail_second_moment_m4;
-  const double m = c.track.rail_mass_per_length_kg_per_m;
   const double d = c.track.sleeper_spacing_m;
-  const double pinned_pinned_hz = std::pow(std::numbers::pi / d, 2) * std::sqrt(ei / m) / (2 * std::numbers::pi);
+  const double pinned_pinned_hz = c.track.pinned_pinned_rad_per_s() / (2 * std::numbers::pi);
   const double kp = c.track.railpad_stiffness_n_per_m, kb = c.track.ballast_stiffness_n_per_m;
   const double foundation = kp * kb / (kp + kb) / d;  // Winkler modulus [N/m²]
   const double beta = std::pow(foundation / (4.0 * ei), 0.25);
   std::array<double, 2> k_h{};
-  for (int w = 0; w < 2; ++w) {
-    k_h[w] = c.contact.linear_stiffness_n_per_m > 0.0
-                 ? c.contact.linear_stiffness_n_per_m
-                 : 1.5 * std::pow(c.contact.hertz_constant_n_per_m1p5, 2.0 / 3.0) * std::cbrt(loads[w]);
-  }
+  for (int w = 0; w < 2; ++w) k_h[w] = vt::WheelRailContact(c.contact, loads[w]).linear_stiffness_n_per_m();
   const auto contact_modes = vt::vehicle_modes_on_contact_springs_hz(c.vehicle, k_h);
   std::printf("case: %s\n", c.title.c_str());
   std::printf("vehicle (one rail of the symmetric model)\n");
@@ -132,20 +131,49 @@ int run_check(const CheckArgs& args) {
 }
 
 int run_track(const TrackArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
   CaseDocument document = load_case(args.case_file);
   const vt::TrackCase c = read_track_blocks(document);
+  // Refuse an unusable output folder before the simulation, not after it.
+  std::error_code ec;
+  std::filesystem::create_directories(args.out_dir, ec);
+  if (ec || !std::filesystem::is_directory(args.out_dir)) {
+    throw InvalidInput(fmt::format("--out = \"{}\": cannot create the output folder{}", args.out_dir,
+                                   ec ? ": " + ec.message() : std::string()));
+  }
   spdlog::info("vehicle-track: {} sleepers, {} s at {:.3f} m/s, {} contact, defect '{}'",
                c.track.sleeper_count, c.integration.duration_s, c.vehicle.speed_m_per_s,
                vt::to_string(c.contact.law), vt::to_string(c.defect.kind));
-  const vt::TrackResult result = vt::simulate_track(c);
+  vt::TrackResult result;
+  try {
+    result = vt::simulate_track(c);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(fmt::format("{}: {}", document.source_name(), e.what()));
+  }
   spdlog::info("integration: {}", result.integration.brief_report());
-  vt::write_track_outputs(result, c, args.out_dir);
   const auto& s = result.summary;
+  if (c.contact.law == vt::ContactLaw::linear) {
+    for (int w = 0; w < 2; ++w) {
+      if (s.min_contact_force_n[w] < 0.0) {
+        spdlog::warn("the linear contact law pulled the {} wheel down with {:.1f} N: the wheel would "
+                     "have left the rail; contact.law = \"hertz\" models the loss of contact",
+                     w == 0 ? "front" : "rear", -s.min_contact_force_n[w]);
+      }
+    }
+  }
+  vt::RunInfo run;
+  run.program_version = RAILVIB_VERSION;
+  run.git_revision = kGitRevision;
+  run.command = "railvib track";
+  run.case_source = document.source_name();
+  run.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  vt::write_track_outputs(result, c, run, args.out_dir);
   spdlog::info("peak contact force: front {:.1f} N, rear {:.1f} N (static {:.1f} N, {:.1f} N)",
                s.peak_contact_force_n[0], s.peak_contact_force_n[1], s.static_wheel_load_n[0],
                s.static_wheel_load_n[1]);
   spdlog::info("peak sleeper force: {:.1f} N at sleeper {}", s.peak_sleeper_force_n, s.peak_sleeper_index);
-  spdlog::info("wrote sleeper_forces.csv, sleepers.csv, vehicle.csv, summary.json in {}", args.out_dir);
+  spdlog::info("wrote sleeper_forces.csv, sleepers.csv, vehicle.csv, summary.json, run.json in {}",
+               args.out_dir);
   return 0;
 }
 

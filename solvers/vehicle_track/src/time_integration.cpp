@@ -11,6 +11,7 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <memory>
 
@@ -78,10 +79,16 @@ struct IdaDeleter {
   void operator()(void* mem) const { IDAFree(&mem); }
 };
 
+/// IDA's name of a return flag (IDAGetReturnFlagName allocates it with malloc).
+std::string flag_name(int flag) {
+  char* name = IDAGetReturnFlagName(flag);
+  std::string result = name ? name : "unknown flag";
+  std::free(name);
+  return result;
+}
+
 void check(int flag, const char* function) {
-  if (flag < 0) {
-    throw NumericalError(fmt::format("{} failed: {} ({})", function, IDAGetReturnFlagName(flag), flag));
-  }
+  if (flag < 0) throw NumericalError(fmt::format("{} failed: {} ({})", function, flag_name(flag), flag));
 }
 
 /// Jacobian values as A + c_j B plus contact terms, on a fixed CSC pattern.
@@ -254,7 +261,7 @@ IntegrationSummary integrate(const CoupledSystem& system, const IntegrationOptio
   if (!jac || !klu) throw NumericalError("creating the KLU sparse solver failed");
   check(IDASetLinearSolver(mem, klu.get(), jac.get()), "IDASetLinearSolver");
   check(IDASetJacFn(mem, jacobian_callback), "IDASetJacFn");
-  double max_step_s = limits.limit_s(0.0, options.output_step_s);
+  double max_step_s = limits.limit_s(0.0, options.output_step_s + limits.default_s);
   check(IDASetMaxStep(mem, max_step_s), "IDASetMaxStep");
   check(IDASetMaxOrd(mem, options.max_order), "IDASetMaxOrd");
   check(IDASetStopTime(mem, options.duration_s), "IDASetStopTime");
@@ -268,7 +275,9 @@ IntegrationSummary integrate(const CoupledSystem& system, const IntegrationOptio
   Eigen::VectorXd q(n), v(n), a(n);
   for (long k = 1; k <= output_count; ++k) {
     const double tout = std::min(static_cast<double>(k) * options.output_step_s, options.duration_s);
-    const double limit = limits.limit_s(tout - options.output_step_s, tout);
+    // IDA may already stand up to one step past the last output: look one default step ahead
+    // so that the small defect step is in force before a wheel reaches the defect.
+    const double limit = limits.limit_s(tout - options.output_step_s, tout + limits.default_s);
     if (limit != max_step_s) {
       max_step_s = limit;
       check(IDASetMaxStep(mem, max_step_s), "IDASetMaxStep");
@@ -282,7 +291,15 @@ IntegrationSummary integrate(const CoupledSystem& system, const IntegrationOptio
           "the time integration failed at t = {:.6g} s after {} steps: {} ({}); "
           "try a smaller simulation.max_step_s, a looser simulation.relative_tolerance, "
           "or a larger simulation.max_steps",
-          t_reached, steps, IDAGetReturnFlagName(flag), flag));
+          t_reached, steps, flag_name(flag), flag));
+    }
+    long steps_so_far = 0;
+    IDAGetNumSteps(mem, &steps_so_far);
+    if (steps_so_far > options.max_steps) {
+      throw NumericalError(fmt::format(
+          "the time integration needed more than simulation.max_steps = {} steps (reached t = {:.6g} s "
+          "of {:.6g} s); raise simulation.max_steps or loosen simulation.relative_tolerance",
+          options.max_steps, t_reached, options.duration_s));
     }
     q = ym.head(n);
     v = ym.tail(n);

@@ -122,8 +122,67 @@ TrackResult simulate_track(const TrackCase& c) {
   return r;
 }
 
-void write_track_outputs(const TrackResult& r, const TrackCase& c, const std::filesystem::path& dir) {
+namespace {
+
+/// Every value the run used, block by block, under the case-file key names.
+nlohmann::json resolved_case(const TrackCase& c) {
+  const VehicleModel& v = c.vehicle;
+  const TrackModel& t = c.track;
+  const DefectModel& d = c.defect;
+  const IntegrationOptions& o = c.integration;
+  nlohmann::json j;
+  j["title"] = c.title;
+  j["vehicle"] = {{"speed_m_per_s", v.speed_m_per_s}, {"carbody_mass_kg", v.carbody_mass_kg},
+                  {"bogie_mass_kg", v.bogie_mass_kg}, {"bogie_pitch_inertia_kg_m2", v.bogie_pitch_inertia_kg_m2},
+                  {"wheelbase_m", v.wheelbase_m}, {"front_axle_mass_kg", v.front_axle_mass_kg},
+                  {"rear_axle_mass_kg", v.rear_axle_mass_kg}, {"motor_mass_kg", v.motor_mass_kg},
+                  {"primary_stiffness_n_per_m", v.primary_stiffness_n_per_m},
+                  {"primary_damping_n_s_per_m", v.primary_damping_n_s_per_m},
+                  {"secondary_stiffness_n_per_m", v.secondary_stiffness_n_per_m},
+                  {"secondary_damping_n_s_per_m", v.secondary_damping_n_s_per_m},
+                  {"wheel_radius_m", v.wheel_radius_m}, {"front_axle_start_x_m", v.front_axle_start_x_m},
+                  {"gravity_m_per_s2", v.gravity_m_per_s2}};
+  j["track"] = {{"sleeper_count", t.sleeper_count}, {"sleeper_spacing_m", t.sleeper_spacing_m},
+                {"elements_per_span", t.elements_per_span}, {"rail_youngs_modulus_pa", t.rail_youngs_modulus_pa},
+                {"rail_second_moment_m4", t.rail_second_moment_m4},
+                {"rail_mass_per_length_kg_per_m", t.rail_mass_per_length_kg_per_m},
+                {"sleeper_mass_kg", t.sleeper_mass_kg}, {"railpad_stiffness_n_per_m", t.railpad_stiffness_n_per_m},
+                {"railpad_damping_n_s_per_m", t.railpad_damping_n_s_per_m},
+                {"ballast_stiffness_n_per_m", t.ballast_stiffness_n_per_m},
+                {"ballast_damping_n_s_per_m", t.ballast_damping_n_s_per_m},
+                {"rail_damping_ratio", t.rail_damping_ratio}, {"rails_per_sleeper", t.rails_per_sleeper}};
+  j["contact"] = {{"law", to_string(c.contact.law)},
+                  {"hertz_constant_n_per_m1p5", c.contact.hertz_constant_n_per_m1p5},
+                  {"linear_stiffness_n_per_m", c.contact.linear_stiffness_n_per_m}};
+  j["defect"] = {{"kind", to_string(d.kind)}, {"x_m", d.x_m}, {"height_m", d.height_m},
+                 {"length_m", d.length_m}, {"wheel_radius_filter", d.wheel_radius_filter},
+                 {"profile_points", d.profile_x_m.size()}};
+  j["simulation"] = {{"duration_s", o.duration_s}, {"output_step_s", o.output_step_s},
+                     {"relative_tolerance", o.relative_tolerance},
+                     {"displacement_tolerance_m", o.displacement_tolerance_m},
+                     {"velocity_tolerance_m_per_s", o.velocity_tolerance_m_per_s},
+                     {"max_step_s", o.max_step_s}, {"max_steps", o.max_steps}, {"max_order", o.max_order},
+                     {"quasi_static_start", o.quasi_static_start}};
+  return j;
+}
+
+}  // namespace
+
+void write_track_outputs(const TrackResult& r, const TrackCase& c, const RunInfo& run,
+                         const std::filesystem::path& dir) {
   StagedOutput out(dir);
+  out.add("run.json", [&](std::ostream& o) {
+    nlohmann::json j;
+    j["program"] = "railvib";
+    j["version"] = run.program_version;
+    j["git_revision"] = run.git_revision;
+    j["command"] = run.command;
+    j["case_source"] = run.case_source;
+    j["resolved_case"] = resolved_case(c);
+    j["wall_time_s"] = run.wall_time_s;
+    j["threads"] = run.threads;
+    o << j.dump(2) << '\n';
+  });
   out.add("sleepers.csv", [&](std::ostream& o) {
     std::vector<double> index;
     for (std::size_t k = 0; k < r.sleeper_x_m.size(); ++k) index.push_back(static_cast<double>(k));
@@ -185,7 +244,8 @@ void write_track_outputs(const TrackResult& r, const TrackCase& c, const std::fi
         "force of the whole sleeper on the soil, positive downward, including the static vehicle "
         "load and excluding the track's self-weight";
     const IntegrationSummary& i = r.integration;
-    j["integration"] = {{"method", "SUNDIALS IDA (BDF, orders 1-5), KLU sparse direct solver"},
+    j["integration"] = {{"method", fmt::format("SUNDIALS IDA (variable-step BDF, orders 1-{}), KLU sparse direct solver",
+                                               c.integration.max_order)},
                         {"steps", i.steps},
                         {"residual_evaluations", i.residual_evaluations},
                         {"jacobian_evaluations", i.jacobian_evaluations},

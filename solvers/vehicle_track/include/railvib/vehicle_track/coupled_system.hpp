@@ -58,7 +58,7 @@ class CoupledSystem {
   [[nodiscard]] double wheel_x_m(int wheel, double t) const;
   [[nodiscard]] ContactState contact_state(int wheel, const Eigen::VectorXd& q, double t) const;
 
-  /// External forces f_g + f_c(q, t) + f_e(t) [N], and optionally the contact states.
+  /// External forces f_g + f_c(q, t) + f_e(t) [N].
   void external_forces(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
                        Eigen::Ref<Eigen::VectorXd> f) const;
 

@@ -17,7 +17,7 @@ namespace railvib::vehicle_track {
 /// One end bogie of the tram with its share of the carbody, at constant speed.
 /// Degrees of freedom: carbody bounce, bogie bounce and pitch, front and rear wheel bounce.
 struct VehicleModel {
-  double speed_m_per_s = 30.0 / 3.6;            ///< V [m/s]; >= 0
+  double speed_m_per_s = 8.3333;                ///< V [m/s]; >= 0 (30 km/h as in the case file)
   double carbody_mass_kg = 8400.0;              ///< M_c, carbody share on the bogie [kg]
   double bogie_mass_kg = 2000.0;                ///< M_b [kg]
   double bogie_pitch_inertia_kg_m2 = 700.0;     ///< J_b about the bogie centre [kg m²]
@@ -104,7 +104,7 @@ struct IntegrationOptions {
   /// Largest internal step [s]; <= 0: automatic, min(1 ms, d / (20 V)), and the shortest
   /// defect feature / (4 V) while a wheel crosses the defect (see StepLimits).
   double max_step_s = 0.0;
-  long max_steps = 2000000;                     ///< IDA step budget for the whole run
+  long max_steps = 2000000;                     ///< IDA step budget for the whole run (checked at each output)
   /// Highest BDF order. BDF1–2 are A-stable; orders 3–5 are not, and the undamped
   /// high-frequency rail modes then force tiny steps (docs/theory.md §5).
   int max_order = 2;

@@ -38,10 +38,10 @@ struct TrackResult {
   std::vector<double> sleeper_x_m;
   std::vector<std::vector<double>> sleeper_force_n;  ///< [sleeper][sample], on the soil, downward
   std::array<std::vector<double>, 5> displacement;   ///< [dof][sample] m (rad for pitch)
-  std::array<std::vector<double>, 5> velocity;
-  std::array<std::vector<double>, 5> acceleration;
-  std::array<std::vector<double>, 2> contact_force_n;
-  std::array<std::vector<double>, 2> rail_deflection_under_wheel_m;
+  std::array<std::vector<double>, 5> velocity;       ///< [dof][sample] m/s (rad/s for pitch)
+  std::array<std::vector<double>, 5> acceleration;   ///< [dof][sample] m/s² (rad/s² for pitch)
+  std::array<std::vector<double>, 2> contact_force_n;   ///< [wheel][sample], compression positive
+  std::array<std::vector<double>, 2> rail_deflection_under_wheel_m;  ///< [wheel][sample], z up
   TrackSummary summary;
   IntegrationSummary integration;
 };
@@ -54,9 +54,20 @@ struct TrackResult {
 /// run (end_deflection_ratio > 1e-2) and NumericalError when the integration fails.
 [[nodiscard]] TrackResult simulate_track(const TrackCase& track_case);
 
-/// Writes sleeper_forces.csv, sleepers.csv, vehicle.csv and summary.json into `directory`,
+/// What makes a run folder self-describing (run.json, DESIGN.md).
+struct RunInfo {
+  std::string program_version;
+  std::string git_revision;
+  std::string command;      ///< e.g. "railvib track"
+  std::string case_source;  ///< the case file, or the embedded case's name
+  double wall_time_s = 0.0; ///< of the whole command up to writing
+  int threads = 1;
+};
+
+/// Writes sleeper_forces.csv, sleepers.csv, vehicle.csv, summary.json and run.json (version,
+/// revision, the resolved case with every value used, wall time, threads) into `directory`,
 /// all staged and renamed together (earlier files stay intact on failure).
-void write_track_outputs(const TrackResult& result, const TrackCase& track_case,
+void write_track_outputs(const TrackResult& result, const TrackCase& track_case, const RunInfo& run,
                          const std::filesystem::path& directory);
 
 }  // namespace railvib::vehicle_track
