@@ -309,13 +309,14 @@ TEST(HalfspaceBlock, RectangleNeedsLengthAndWidth) {
   EXPECT_THAT(b.message(),
               AllOf(HasSubstr("missing required key 'halfspace.load_length_m'"),
                     HasSubstr("missing required key 'halfspace.load_width_m'"),
-                    Not(HasSubstr("load_radius_m"))));  // unused by a rectangle, not an error
-  EXPECT_EQ(b.errors.size(), 2u) << b.message();
+                    // a key the rectangle does not use must not look as if it had an effect
+                    HasSubstr("'halfspace.load_radius_m' is not used with load = \"rectangle\": remove it")));
+  EXPECT_EQ(b.errors.size(), 3u) << b.message();
   const SharedBlocks ok = read_shared(replaced(
       kHalfspace, "load = \"circle\"",
       "load = \"rectangle\"\nload_length_m = 2.5\nload_width_m = 0.3\nload_angle_deg = 400"));
-  ASSERT_EQ(ok.errors.size(), 1u) << ok.message();
-  EXPECT_THAT(ok.errors[0], HasSubstr("'halfspace.load_angle_deg' = 400: must be a finite number "
+  ASSERT_EQ(ok.errors.size(), 2u) << ok.message();
+  EXPECT_THAT(ok.errors[1], HasSubstr("'halfspace.load_angle_deg' = 400: must be a finite number "
                                       "in [-360, 360]"));
 }
 

@@ -161,6 +161,13 @@ int run_track(const TrackArgs& args) {
       }
     }
   }
+  for (int w = 0; w < 2; ++w) {
+    const double t = s.defect_times_s[w];
+    if (c.defect.kind != vt::DefectKind::none && !(t >= 0.0 && t <= c.integration.duration_s)) {
+      spdlog::warn("the {} wheel does not reach the defect during the run (it would at t = {:.4g} s, "
+                   "simulation.duration_s = {} s)", w == 0 ? "front" : "rear", t, c.integration.duration_s);
+    }
+  }
   vt::RunInfo run;
   run.program_version = RAILVIB_VERSION;
   run.git_revision = kGitRevision;

@@ -182,6 +182,11 @@ void CaseTable::mark_read(std::string_view key) {
 
 void CaseTable::skip(std::string_view key) { mark_read(key); }
 
+void CaseTable::reject_unused(std::string_view key, const std::string& context) {
+  mark_read(key);
+  if (has(key)) error(key, fmt::format("is not used with {}: remove it", context));
+}
+
 void CaseTable::error(std::string_view key, const std::string& message) {
   const auto* n = static_cast<const toml::node*>(node(key));
   const std::size_t line = n ? line_of(*n) : line_;

@@ -91,14 +91,16 @@ std::optional<HalfspaceBlock> read_halfspace_block(CaseTable& root) {
   if (h.load == "circle") {
     h.load_radius_m = t->required_number("load_radius_m", Bounds::positive());
   } else {
-    t->skip("load_radius_m");
+    t->reject_unused("load_radius_m", fmt::format("load = \"{}\"", h.load));
   }
   if (h.load == "rectangle") {
     h.load_length_m = t->required_number("load_length_m", Bounds::positive());
     h.load_width_m = t->required_number("load_width_m", Bounds::positive());
     h.load_angle_deg = t->number("load_angle_deg", 0.0, Bounds::closed(-360.0, 360.0));
   } else {
-    for (const char* key : {"load_length_m", "load_width_m", "load_angle_deg"}) t->skip(key);
+    for (const char* key : {"load_length_m", "load_width_m", "load_angle_deg"}) {
+      t->reject_unused(key, fmt::format("load = \"{}\"", h.load));
+    }
   }
   h.force_history = t->optional_string("force_history");
   t->reject_unknown_keys();

@@ -197,10 +197,14 @@ ReceptanceOptions read_receptance(CaseTable& t) {
   r.position = t.choice("position", "midspan", {"midspan", "sleeper"}) == "sleeper"
                    ? ReceptancePosition::sleeper
                    : ReceptancePosition::midspan;
-  r.fmin_hz = t.number("fmin_hz", 10.0, Bounds::non_negative());
-  r.fmax_hz = t.number("fmax_hz", 2000.0, Bounds::positive());
+  const auto fmin = t.optional_number("fmin_hz", Bounds::non_negative());
+  const auto fmax = t.optional_number("fmax_hz", Bounds::positive());
+  r.fmin_hz = fmin.value_or(10.0);
+  r.fmax_hz = fmax.value_or(2000.0);
   r.df_hz = t.number("df_hz", 5.0, Bounds::positive());
-  if (r.fmax_hz <= r.fmin_hz) {
+  // Compare only values that are valid (or absent): a rejected one was already reported.
+  const bool fmin_ok = fmin || !t.has("fmin_hz"), fmax_ok = fmax || !t.has("fmax_hz");
+  if (fmin_ok && fmax_ok && r.fmax_hz <= r.fmin_hz) {
     t.error("fmax_hz", fmt::format("= {}: must be > fmin_hz = {}", r.fmax_hz, r.fmin_hz));
   }
   t.reject_unknown_keys();

@@ -81,6 +81,9 @@ class CaseTable {
 
   /// Marks a key as known without reading it (a block another subcommand reads).
   void skip(std::string_view key);
+  /// Marks a key as known, and records an error if it is present: it is not used when
+  /// `context` holds (e.g. load = "point"), so the user must not think it has an effect.
+  void reject_unused(std::string_view key, const std::string& context);
   /// Records an error for every key of this table that was neither read nor skipped.
   void reject_unknown_keys();
 
