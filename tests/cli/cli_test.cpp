@@ -71,8 +71,8 @@ struct RunResult {
 RunResult run(const std::string& arguments, const fs::path& dir) {
   const fs::path out = dir / "stdout.txt";
   const fs::path err = dir / "stderr.txt";
-  const std::string command = quoted(RAILVIB_EXE) + " " + arguments + " > " + quoted(out) +
-                              " 2> " + quoted(err);
+  const std::string command =
+      quoted(RAILVIB_EXE) + " " + arguments + " > " + quoted(out) + " 2> " + quoted(err);
   const int status = std::system(command.c_str());
   RunResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -117,17 +117,16 @@ TEST(Cli, HelpOfEveryCommandExitsZero) {
   }
   EXPECT_THAT(run("track --help", dir).out, HasSubstr("--out"));
   EXPECT_THAT(run("receptance --help", dir).out,
-              AllOf(HasSubstr("--fmin"), HasSubstr("--fmax"), HasSubstr("--df"),
-                    HasSubstr("--position")));
+              AllOf(HasSubstr("--fmin"), HasSubstr("--fmax"), HasSubstr("--df"), HasSubstr("--position")));
   EXPECT_THAT(run("check --help", dir).out, HasSubstr("--template"));
 }
 
 TEST(Cli, BadUsageExitsTwo) {
   const fs::path dir = test::temporary_folder("cli_usage");
-  EXPECT_EQ(run("", dir).exit_code, kBadInput);                        // no subcommand
-  EXPECT_EQ(run("frobnicate", dir).exit_code, kBadInput);              // unknown subcommand
+  EXPECT_EQ(run("", dir).exit_code, kBadInput);            // no subcommand
+  EXPECT_EQ(run("frobnicate", dir).exit_code, kBadInput);  // unknown subcommand
   EXPECT_EQ(run("track " + quoted(test::default_case_path()), dir).exit_code,
-            kBadInput);                                                // --out is required
+            kBadInput);  // --out is required
   EXPECT_EQ(run("check --no-such-flag", dir).exit_code, kBadInput);
 }
 
@@ -135,9 +134,9 @@ TEST(Cli, CheckOfTheShippedCaseExitsZero) {
   const fs::path dir = test::temporary_folder("cli_check");
   const RunResult r = run("check " + quoted(test::default_case_path()), dir);
   EXPECT_EQ(r.exit_code, kSuccess) << r.err;
-  EXPECT_THAT(r.out, AllOf(HasSubstr("static wheel load"), HasSubstr("soil layer 0"),
-                           HasSubstr("receiver R2"),
-                           HasSubstr(test::default_case_path().string() + ": valid")));
+  EXPECT_THAT(r.out,
+              AllOf(HasSubstr("static wheel load"), HasSubstr("soil layer 0"), HasSubstr("receiver R2"),
+                    HasSubstr(test::default_case_path().string() + ": valid")));
   EXPECT_THAT(r.err, IsEmpty());
 }
 
@@ -154,8 +153,7 @@ TEST(Cli, TemplateIsTheShippedCaseAndAValidCase) {
 
 TEST(Cli, UnknownKeyExitsTwoAndStderrNamesTheKey) {
   const fs::path dir = test::temporary_folder("cli_unknown_key");
-  write_text(dir / "case.toml",
-             with_key(shipped_case(), "sleeper_count", "100\nsleeper_spacng_m = 0.6"));
+  write_text(dir / "case.toml", with_key(shipped_case(), "sleeper_count", "100\nsleeper_spacng_m = 0.6"));
   const std::string check = "check " + quoted(dir / "case.toml");
   const std::string track = "track " + quoted(dir / "case.toml") + " --out " + quoted(dir / "out");
   for (const std::string& command : {check, track}) {
@@ -170,8 +168,7 @@ TEST(Cli, UnknownKeyExitsTwoAndStderrNamesTheKey) {
 
 TEST(Cli, BadValueExitsTwoAndStderrNamesTheKeyAndAllProblems) {
   const fs::path dir = test::temporary_folder("cli_bad_value");
-  const std::string text =
-      with_key(with_key(shipped_case(), "sleeper_count", "2"), "poisson_ratio", "0.5");
+  const std::string text = with_key(with_key(shipped_case(), "sleeper_count", "2"), "poisson_ratio", "0.5");
   write_text(dir / "case.toml", text);
   const RunResult r = run("check " + quoted(dir / "case.toml"), dir);
   EXPECT_EQ(r.exit_code, kBadInput);
@@ -188,16 +185,14 @@ TEST(Cli, MissingCaseFileExitsTwo) {
   const RunResult check = run("check " + quoted(absent), dir);
   EXPECT_EQ(check.exit_code, kBadInput);
   EXPECT_THAT(check.err, HasSubstr(absent.string()));
-  EXPECT_EQ(run("track " + quoted(absent) + " --out " + quoted(dir / "out"), dir).exit_code,
-            kBadInput);
+  EXPECT_EQ(run("track " + quoted(absent) + " --out " + quoted(dir / "out"), dir).exit_code, kBadInput);
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 TEST(Cli, ReceptanceWithANegativeStepExitsTwo) {
   const fs::path dir = test::temporary_folder("cli_receptance_bad");
-  const RunResult r = run("receptance " + quoted(test::default_case_path()) +
-                              " --df -1 --out " + quoted(dir / "r.csv"),
-                          dir);
+  const RunResult r =
+      run("receptance " + quoted(test::default_case_path()) + " --df -1 --out " + quoted(dir / "r.csv"), dir);
   EXPECT_EQ(r.exit_code, kBadInput);
   EXPECT_THAT(r.err, HasSubstr("--df = -1: must be > 0 Hz"));
   EXPECT_FALSE(fs::exists(dir / "r.csv"));
@@ -206,9 +201,9 @@ TEST(Cli, ReceptanceWithANegativeStepExitsTwo) {
                                  dir);
   EXPECT_EQ(inverted.exit_code, kBadInput);
   EXPECT_THAT(inverted.err, HasSubstr("--fmax = 50: must be > fmin = 100 Hz"));
-  const RunResult position = run("receptance " + quoted(test::default_case_path()) +
-                                     " --position rail --out " + quoted(dir / "r.csv"),
-                                 dir);
+  const RunResult position = run(
+      "receptance " + quoted(test::default_case_path()) + " --position rail --out " + quoted(dir / "r.csv"),
+      dir);
   EXPECT_EQ(position.exit_code, kBadInput);
   EXPECT_THAT(position.err, HasSubstr("--position = \"rail\""));
 }
@@ -217,15 +212,13 @@ TEST(Cli, ReceptanceWritesTheCsvContract) {
   const fs::path dir = test::temporary_folder("cli_receptance");
   const fs::path csv = dir / "receptance.csv";
   const RunResult r = run("receptance " + quoted(test::default_case_path()) +
-                              " --fmin 10 --fmax 100 --df 10 --position sleeper --out " +
-                              quoted(csv),
+                              " --fmin 10 --fmax 100 --df 10 --position sleeper --out " + quoted(csv),
                           dir);
   ASSERT_EQ(r.exit_code, kSuccess) << r.err;
   const std::string text = read_text(csv);
   EXPECT_THAT(text, StartsWith("frequency_hz,receptance_re_m_per_n,receptance_im_m_per_n\n"));
   const CsvTable table = read_csv(csv, {});
-  EXPECT_THAT(table.header,
-              ElementsAre("frequency_hz", "receptance_re_m_per_n", "receptance_im_m_per_n"));
+  EXPECT_THAT(table.header, ElementsAre("frequency_hz", "receptance_re_m_per_n", "receptance_im_m_per_n"));
   ASSERT_EQ(table.row_count(), 10u);
   for (std::size_t i = 0; i < table.row_count(); ++i) {
     EXPECT_DOUBLE_EQ(table.columns[0][i], 10.0 * static_cast<double>(i + 1));

@@ -56,8 +56,7 @@ SampleCase read_sample(CaseDocument& document) {
   track.skip("reserved_for_another_reader");
   track.reject_unknown_keys();
   for (CaseTable& layer : root.tables("layers")) {
-    c.layer_density_kg_per_m3.push_back(
-        layer.required_number("density_kg_per_m3", Bounds::positive()));
+    c.layer_density_kg_per_m3.push_back(layer.required_number("density_kg_per_m3", Bounds::positive()));
     layer.reject_unknown_keys();
   }
   root.reject_unknown_keys();
@@ -143,8 +142,7 @@ TEST(CaseReader, OptionalKeysTakeTheirDefaults) {
 }
 
 TEST(CaseReader, UnknownKeyNamesFileLineKeyAndSuggestsANearMiss) {
-  const std::string message =
-      errors_of(with_line("sleeper_count = 100", "sleeper_cont = 100"));
+  const std::string message = errors_of(with_line("sleeper_count = 100", "sleeper_cont = 100"));
   EXPECT_THAT(message, HasSubstr("case.toml:3: unknown key 'track.sleeper_cont'; did you mean "
                                  "'sleeper_count'?"));
   // The misspelt key leaves the real one missing: reported as well, on the [track] line.
@@ -166,8 +164,7 @@ TEST(CaseReader, UnknownBlockIsReportedWithAHint) {
 }
 
 TEST(CaseReader, SkippedKeyIsNotUnknown) {
-  const std::string text =
-      with_line("law = \"hertz\"", "law = \"hertz\"\nreserved_for_another_reader = 1");
+  const std::string text = with_line("law = \"hertz\"", "law = \"hertz\"\nreserved_for_another_reader = 1");
   EXPECT_EQ(error_count(text), 0u);
 }
 
@@ -188,15 +185,13 @@ TEST(CaseReader, MissingKeyInAnArrayOfTablesNamesTheEntry) {
 }
 
 TEST(CaseReader, StringGivenForANumberNamesTypeAndValue) {
-  const std::string message =
-      errors_of(with_line("sleeper_spacing_m = 0.6", "sleeper_spacing_m = \"0.6\""));
+  const std::string message = errors_of(with_line("sleeper_spacing_m = 0.6", "sleeper_spacing_m = \"0.6\""));
   EXPECT_THAT(message, HasSubstr("case.toml:4: 'track.sleeper_spacing_m' = \"0.6\": must be a "
                                  "number, not a string"));
 }
 
 TEST(CaseReader, FloatGivenForAnIntegerIsShownAsAFloat) {
-  const std::string message =
-      errors_of(with_line("sleeper_count = 100", "sleeper_count = 100.0"));
+  const std::string message = errors_of(with_line("sleeper_count = 100", "sleeper_count = 100.0"));
   EXPECT_THAT(message, HasSubstr("case.toml:3: 'track.sleeper_count' = 100.0: must be an "
                                  "integer, not a float"));
 }
@@ -285,8 +280,7 @@ TEST(CaseReader, TableGivenForAnArrayOfTablesIsReported) {
 }
 
 TEST(CaseReader, ValueGivenAsABlockIsReported) {
-  const std::string text =
-      with_line("sleeper_count = 100", "sleeper_count = { value = 100 }");
+  const std::string text = with_line("sleeper_count = 100", "sleeper_count = { value = 100 }");
   EXPECT_THAT(errors_of(text), HasSubstr("case.toml:3: 'track.sleeper_count' = a table: must be "
                                          "an integer, not a table"));
 }
@@ -328,13 +322,12 @@ density_kg_per_m3 = "heavy"
     FAIL() << "no error";
   } catch (const InvalidInput& e) {
     const std::string message = e.what();
-    EXPECT_THAT(message,
-                AllOf(HasSubstr("case.toml:3: 'track.sleeper_count' = 2.5"),
-                      HasSubstr("case.toml:4: 'track.sleeper_spacing_m' = -1"),
-                      HasSubstr("case.toml:5: 'track.poisson_ratio' = 0.7"),
-                      HasSubstr("case.toml:6: 'track.law' = \"quadratic\""),
-                      HasSubstr("case.toml:7: unknown key 'track.unknown_thing'"),
-                      HasSubstr("case.toml:9: 'layers[0].density_kg_per_m3' = \"heavy\"")));
+    EXPECT_THAT(message, AllOf(HasSubstr("case.toml:3: 'track.sleeper_count' = 2.5"),
+                               HasSubstr("case.toml:4: 'track.sleeper_spacing_m' = -1"),
+                               HasSubstr("case.toml:5: 'track.poisson_ratio' = 0.7"),
+                               HasSubstr("case.toml:6: 'track.law' = \"quadratic\""),
+                               HasSubstr("case.toml:7: unknown key 'track.unknown_thing'"),
+                               HasSubstr("case.toml:9: 'layers[0].density_kg_per_m3' = \"heavy\"")));
     // One problem per line.
     EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 5);
   }
@@ -386,8 +379,7 @@ TEST(CaseReader, MissingFileNamesTheFile) {
     (void)CaseDocument::parse_file(path);
     FAIL() << "no error for a missing file";
   } catch (const InvalidInput& e) {
-    EXPECT_THAT(std::string(e.what()),
-                HasSubstr(path.string() + ": cannot open the case file"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr(path.string() + ": cannot open the case file"));
   }
 }
 

@@ -125,14 +125,13 @@ TEST(ReadCsv, WrongFieldCountNamesFileAndLine) {
 }
 
 TEST(ReadCsv, MissingColumnNamesFileColumnAndHeader) {
-  EXPECT_THAT(csv_error("csv_missing_column", "x_m,z_m\n0,0\n", {"x_m", "height_m"}),
-              HasSubstr(csv_path("csv_missing_column") +
-                        ": no column 'height_m' (the header has: x_m, z_m)"));
+  EXPECT_THAT(
+      csv_error("csv_missing_column", "x_m,z_m\n0,0\n", {"x_m", "height_m"}),
+      HasSubstr(csv_path("csv_missing_column") + ": no column 'height_m' (the header has: x_m, z_m)"));
 }
 
 TEST(ReadCsv, EmptyFileIsAnError) {
-  EXPECT_THAT(csv_error("csv_empty", ""),
-              HasSubstr(csv_path("csv_empty") + ": empty file, no header"));
+  EXPECT_THAT(csv_error("csv_empty", ""), HasSubstr(csv_path("csv_empty") + ": empty file, no header"));
   EXPECT_THAT(csv_error("csv_comments_only", "# nothing\n\n# here\n"),
               HasSubstr(csv_path("csv_comments_only") + ": empty file, no header"));
 }
@@ -152,8 +151,7 @@ TEST(WriteCsv, WritesHeaderAndTenDigitRowsThatReadBack) {
   const std::vector<double> f{1.0 / 3.0, -123456.789012345, 6.02214076e23};
   std::ostringstream out;
   write_csv(out, {"time_s", "force_n"}, {&t, &f});
-  EXPECT_EQ(out.str(),
-            "time_s,force_n\n0,0.3333333333\n0.0001,-123456.789\n0.0002,6.02214076e+23\n");
+  EXPECT_EQ(out.str(), "time_s,force_n\n0,0.3333333333\n0.0001,-123456.789\n0.0002,6.02214076e+23\n");
 
   const fs::path path = test::temporary_folder("csv_round_trip") / "forces.csv";
   write_text(path, out.str());

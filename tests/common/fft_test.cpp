@@ -81,11 +81,9 @@ TEST(RealFourierTransform, GaussianMatchesItsAnalyticTransform) {
   // The bins that carry the pulse, one by one, with the phase of the shift t₀.
   for (std::size_t k : {1u, 10u, 30u}) {
     const std::complex<double> expected = analytic_gaussian_transform(s.frequency_hz[k]);
-    EXPECT_TRUE(test::is_close(s.value[k].real(), expected.real(), 0.0,
-                               kGaussianTolerance * gaussian_peak()))
+    EXPECT_TRUE(test::is_close(s.value[k].real(), expected.real(), 0.0, kGaussianTolerance * gaussian_peak()))
         << "real part, bin " << k;
-    EXPECT_TRUE(test::is_close(s.value[k].imag(), expected.imag(), 0.0,
-                               kGaussianTolerance * gaussian_peak()))
+    EXPECT_TRUE(test::is_close(s.value[k].imag(), expected.imag(), 0.0, kGaussianTolerance * gaussian_peak()))
         << "imaginary part, bin " << k;
   }
 }

@@ -107,9 +107,9 @@ TEST(SoilLayers, SoilBlockWithoutLayersIsAnError) {
 }
 
 TEST(SoilLayers, LastLayerWithAThicknessIsAnError) {
-  const SharedBlocks b =
-      read_shared(replaced(kTwoLayers, "youngs_modulus_pa = 704e6", "thickness_m = 10.0\n"
-                                                                    "youngs_modulus_pa = 704e6"));
+  const SharedBlocks b = read_shared(replaced(kTwoLayers, "youngs_modulus_pa = 704e6",
+                                              "thickness_m = 10.0\n"
+                                              "youngs_modulus_pa = 704e6"));
   ASSERT_EQ(b.errors.size(), 1u) << b.message();
   EXPECT_THAT(b.errors[0], HasSubstr("case.toml:8: 'soil.layers[1].thickness_m' is given for the "
                                      "last layer: the last layer is the halfspace"));
@@ -140,14 +140,13 @@ TEST(SoilLayers, OtherBadValuesNameTheirKeys) {
   text = replaced(text, "damping_ratio = 0.0003", "damping_ratio = 2.0");
   text = replaced(text, "density_kg_per_m3 = 3500", "density = 3500");
   const SharedBlocks b = read_shared(text);
-  EXPECT_THAT(b.message(),
-              AllOf(HasSubstr("case.toml:3: 'soil.layers[0].youngs_modulus_pa' = 0: must be a "
-                              "finite number > 0"),
-                    HasSubstr("case.toml:6: 'soil.layers[0].damping_ratio' = 2.0: must be a "
-                              "finite number in [0, 0.5)"),
-                    HasSubstr("case.toml:7: missing required key "
-                              "'soil.layers[1].density_kg_per_m3'"),
-                    HasSubstr("case.toml:10: unknown key 'soil.layers[1].density'")));
+  EXPECT_THAT(b.message(), AllOf(HasSubstr("case.toml:3: 'soil.layers[0].youngs_modulus_pa' = 0: must be a "
+                                           "finite number > 0"),
+                                 HasSubstr("case.toml:6: 'soil.layers[0].damping_ratio' = 2.0: must be a "
+                                           "finite number in [0, 0.5)"),
+                                 HasSubstr("case.toml:7: missing required key "
+                                           "'soil.layers[1].density_kg_per_m3'"),
+                                 HasSubstr("case.toml:10: unknown key 'soil.layers[1].density'")));
   EXPECT_EQ(b.errors.size(), 4u) << b.message();
 }
 
@@ -166,8 +165,7 @@ TEST(SoilLayers, WaveSpeedsOfTheValidationHalfspace) {
   layer.poisson_ratio = 0.3;
   layer.density_kg_per_m3 = 1500.0;
   EXPECT_TRUE(test::is_close(layer.shear_modulus_pa(), 96.15e6, kFourDigitTolerance, 0.0));
-  EXPECT_TRUE(
-      test::is_close(layer.compression_wave_speed_m_per_s(), 473.7, kFourDigitTolerance, 0.0));
+  EXPECT_TRUE(test::is_close(layer.compression_wave_speed_m_per_s(), 473.7, kFourDigitTolerance, 0.0));
   EXPECT_TRUE(test::is_close(layer.shear_wave_speed_m_per_s(), 253.2, kFourDigitTolerance, 0.0));
 }
 
@@ -175,10 +173,8 @@ TEST(SoilLayers, WaveSpeedsOfTheLayerOfTheLayeredSite) {
   // parameters.md §3b: E = 120 MPa, ν = 0.3, ρ = 1600 kg/m³ → c_P 317.7 m/s, c_S 169.8 m/s.
   const SharedBlocks b = read_shared(kTwoLayers);
   ASSERT_EQ(b.layers.size(), 2u);
-  EXPECT_TRUE(test::is_close(b.layers[0].compression_wave_speed_m_per_s(), 317.7,
-                             kFourDigitTolerance, 0.0));
-  EXPECT_TRUE(
-      test::is_close(b.layers[0].shear_wave_speed_m_per_s(), 169.8, kFourDigitTolerance, 0.0));
+  EXPECT_TRUE(test::is_close(b.layers[0].compression_wave_speed_m_per_s(), 317.7, kFourDigitTolerance, 0.0));
+  EXPECT_TRUE(test::is_close(b.layers[0].shear_wave_speed_m_per_s(), 169.8, kFourDigitTolerance, 0.0));
 }
 
 // ---- receivers ----------------------------------------------------------------------------
@@ -217,8 +213,7 @@ TEST(Receivers, NameWithOtherCharactersIsAnError) {
   for (const char* bad : {"\"R 8\"", "\"R-8\"", "\"R8,vz\"", "\"é\""}) {
     const SharedBlocks b = read_shared(replaced(kTwoReceivers, "\"R_8\"", bad));
     ASSERT_EQ(b.errors.size(), 1u) << bad << "\n" << b.message();
-    EXPECT_THAT(b.errors[0], AllOf(HasSubstr("case.toml:7: 'receivers[1].name' = " +
-                                             std::string(bad)),
+    EXPECT_THAT(b.errors[0], AllOf(HasSubstr("case.toml:7: 'receivers[1].name' = " + std::string(bad)),
                                    HasSubstr("must contain only letters, digits and '_'")));
   }
   const SharedBlocks empty = read_shared(replaced(kTwoReceivers, "\"R_8\"", "\"\""));
@@ -228,8 +223,7 @@ TEST(Receivers, NameWithOtherCharactersIsAnError) {
 TEST(Receivers, PointAboveTheGroundIsAnError) {
   const SharedBlocks b = read_shared(replaced(kTwoReceivers, "z_m = 0.0", "z_m = 0.5"));
   ASSERT_EQ(b.errors.size(), 1u) << b.message();
-  EXPECT_THAT(b.errors[0],
-              HasSubstr("case.toml:5: 'receivers[0].z_m' = 0.5: must be a finite number <= 0"));
+  EXPECT_THAT(b.errors[0], HasSubstr("case.toml:5: 'receivers[0].z_m' = 0.5: must be a finite number <= 0"));
   EXPECT_THAT(read_shared(replaced(kTwoReceivers, "z_m = 0.0", "z_m = -3.0")).errors, IsEmpty());
 }
 
@@ -257,8 +251,7 @@ TEST(HalfspaceBlock, AbsentBlockGivesNothing) {
 }
 
 TEST(HalfspaceBlock, ReadsACircularLoad) {
-  const SharedBlocks b =
-      read_shared(std::string(kHalfspace) + "force_history = \"force.csv\"\n");
+  const SharedBlocks b = read_shared(std::string(kHalfspace) + "force_history = \"force.csv\"\n");
   EXPECT_THAT(b.errors, IsEmpty());
   ASSERT_TRUE(b.halfspace.has_value());
   EXPECT_DOUBLE_EQ(b.halfspace->fmin_hz, 0.5);
@@ -312,9 +305,9 @@ TEST(HalfspaceBlock, RectangleNeedsLengthAndWidth) {
                     // a key the rectangle does not use must not look as if it had an effect
                     HasSubstr("'halfspace.load_radius_m' is not used with load = \"rectangle\": remove it")));
   EXPECT_EQ(b.errors.size(), 3u) << b.message();
-  const SharedBlocks ok = read_shared(replaced(
-      kHalfspace, "load = \"circle\"",
-      "load = \"rectangle\"\nload_length_m = 2.5\nload_width_m = 0.3\nload_angle_deg = 400"));
+  const SharedBlocks ok = read_shared(
+      replaced(kHalfspace, "load = \"circle\"",
+               "load = \"rectangle\"\nload_length_m = 2.5\nload_width_m = 0.3\nload_angle_deg = 400"));
   ASSERT_EQ(ok.errors.size(), 2u) << ok.message();
   EXPECT_THAT(ok.errors[1], HasSubstr("'halfspace.load_angle_deg' = 400: must be a finite number "
                                       "in [-360, 360]"));

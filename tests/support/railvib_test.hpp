@@ -19,8 +19,8 @@ inline ::testing::AssertionResult is_close(double actual, double expected, doubl
   if (difference <= bound) return ::testing::AssertionSuccess();
   std::ostringstream out;
   out.precision(17);
-  out << "actual " << actual << ", expected " << expected << ", |difference| " << difference
-      << " > bound " << bound << " (rel " << rel << ", abs " << abs << ")";
+  out << "actual " << actual << ", expected " << expected << ", |difference| " << difference << " > bound "
+      << bound << " (rel " << rel << ", abs " << abs << ")";
   return ::testing::AssertionFailure() << out.str();
 }
 

@@ -77,9 +77,7 @@ class CaseText {
   }
 
   /// 1-based line of the header of `block`.
-  [[nodiscard]] std::size_t header_line(std::string_view block) const {
-    return header_index(block) + 1;
-  }
+  [[nodiscard]] std::size_t header_line(std::string_view block) const { return header_index(block) + 1; }
   /// 1-based line of `key` in `block`.
   [[nodiscard]] std::size_t line(std::string_view block, std::string_view key) const {
     return key_index(block, key) + 1;
@@ -188,10 +186,8 @@ TEST(TrackCaseBlocks, ShippedCaseReadsWithoutErrorAndGivesTheValuesOfTheFile) {
   EXPECT_DOUBLE_EQ(v.motor_mass_kg, file.number("vehicle", "motor_mass_kg"));
   EXPECT_DOUBLE_EQ(v.primary_stiffness_n_per_m, file.number("vehicle", "primary_stiffness_n_per_m"));
   EXPECT_DOUBLE_EQ(v.primary_damping_n_s_per_m, file.number("vehicle", "primary_damping_n_s_per_m"));
-  EXPECT_DOUBLE_EQ(v.secondary_stiffness_n_per_m,
-                   file.number("vehicle", "secondary_stiffness_n_per_m"));
-  EXPECT_DOUBLE_EQ(v.secondary_damping_n_s_per_m,
-                   file.number("vehicle", "secondary_damping_n_s_per_m"));
+  EXPECT_DOUBLE_EQ(v.secondary_stiffness_n_per_m, file.number("vehicle", "secondary_stiffness_n_per_m"));
+  EXPECT_DOUBLE_EQ(v.secondary_damping_n_s_per_m, file.number("vehicle", "secondary_damping_n_s_per_m"));
   EXPECT_DOUBLE_EQ(v.wheel_radius_m, file.number("vehicle", "wheel_radius_m"));
   EXPECT_DOUBLE_EQ(v.front_axle_start_x_m, file.number("vehicle", "front_axle_start_x_m"));
   EXPECT_DOUBLE_EQ(v.gravity_m_per_s2, 9.81);  // commented out in the file: the default
@@ -202,8 +198,7 @@ TEST(TrackCaseBlocks, ShippedCaseReadsWithoutErrorAndGivesTheValuesOfTheFile) {
   EXPECT_EQ(t.elements_per_span, static_cast<int>(file.number("track", "elements_per_span")));
   EXPECT_DOUBLE_EQ(t.rail_youngs_modulus_pa, file.number("track", "rail_youngs_modulus_pa"));
   EXPECT_DOUBLE_EQ(t.rail_second_moment_m4, file.number("track", "rail_second_moment_m4"));
-  EXPECT_DOUBLE_EQ(t.rail_mass_per_length_kg_per_m,
-                   file.number("track", "rail_mass_per_length_kg_per_m"));
+  EXPECT_DOUBLE_EQ(t.rail_mass_per_length_kg_per_m, file.number("track", "rail_mass_per_length_kg_per_m"));
   EXPECT_DOUBLE_EQ(t.sleeper_mass_kg, file.number("track", "sleeper_mass_kg"));
   EXPECT_DOUBLE_EQ(t.railpad_stiffness_n_per_m, file.number("track", "railpad_stiffness_n_per_m"));
   EXPECT_DOUBLE_EQ(t.railpad_damping_n_s_per_m, file.number("track", "railpad_damping_n_s_per_m"));
@@ -214,8 +209,7 @@ TEST(TrackCaseBlocks, ShippedCaseReadsWithoutErrorAndGivesTheValuesOfTheFile) {
 
   EXPECT_EQ(c.contact.law, ContactLaw::linear);
   EXPECT_EQ(file.string("contact", "law"), "linear");
-  EXPECT_DOUBLE_EQ(c.contact.hertz_constant_n_per_m1p5,
-                   file.number("contact", "hertz_constant_n_per_m1p5"));
+  EXPECT_DOUBLE_EQ(c.contact.hertz_constant_n_per_m1p5, file.number("contact", "hertz_constant_n_per_m1p5"));
   EXPECT_EQ(c.contact.linear_stiffness_n_per_m, 0.0);  // commented out: the default
 
   EXPECT_EQ(file.string("defect", "kind"), "step");
@@ -231,8 +225,7 @@ TEST(TrackCaseBlocks, ShippedCaseReadsWithoutErrorAndGivesTheValuesOfTheFile) {
   EXPECT_DOUBLE_EQ(o.output_step_s, file.number("simulation", "output_step_s"));
   EXPECT_DOUBLE_EQ(o.relative_tolerance, file.number("simulation", "relative_tolerance"));
   EXPECT_DOUBLE_EQ(o.displacement_tolerance_m, file.number("simulation", "displacement_tolerance_m"));
-  EXPECT_DOUBLE_EQ(o.velocity_tolerance_m_per_s,
-                   file.number("simulation", "velocity_tolerance_m_per_s"));
+  EXPECT_DOUBLE_EQ(o.velocity_tolerance_m_per_s, file.number("simulation", "velocity_tolerance_m_per_s"));
   EXPECT_DOUBLE_EQ(o.max_step_s, file.number("simulation", "max_step_s"));
   EXPECT_EQ(o.max_steps, static_cast<long>(file.number("simulation", "max_steps")));
   EXPECT_EQ(o.max_order, static_cast<int>(file.number("simulation", "max_order")));
@@ -286,16 +279,14 @@ TEST(TrackCaseBlocks, SleepersLieAtMultiplesOfTheSpacingAroundTheCentreSleeper) 
 TEST(TrackCaseBlocks, MissingBlockIsAnError) {
   for (const char* block : {"vehicle", "track", "contact", "defect", "simulation"}) {
     const ReadResult r = read(CaseText::shipped().remove_block(block).str());
-    EXPECT_THAT(r.message(), HasSubstr(std::string("case.toml: missing required block [") +
-                                       block + "]"))
+    EXPECT_THAT(r.message(), HasSubstr(std::string("case.toml: missing required block [") + block + "]"))
         << block;
   }
 }
 
 TEST(TrackCaseBlocks, UnknownTopLevelKeyIsAnError) {
   const std::string text = "titel = \"x\"\n" + CaseText::shipped().str();
-  EXPECT_THAT(read(text).message(),
-              HasSubstr("case.toml:1: unknown key 'titel'; did you mean 'title'?"));
+  EXPECT_THAT(read(text).message(), HasSubstr("case.toml:1: unknown key 'titel'; did you mean 'title'?"));
 }
 
 // ---- bad inputs of every block ------------------------------------------------------------
@@ -303,7 +294,7 @@ TEST(TrackCaseBlocks, UnknownTopLevelKeyIsAnError) {
 /// One bad input: `key` of `block` set to `value` (or removed when `value` is empty; or, when
 /// `added` is set, the line "key = value" added to the block), and the error it must give.
 struct BadInput {
-  const char* name;      ///< test name
+  const char* name;  ///< test name
   const char* block;
   const char* key;
   const char* value;     ///< "" removes the key
@@ -380,12 +371,11 @@ const BadInput kBadInputs[] = {
     {"ContactLawUnknown", "contact", "law", "\"Hertz\"", false,
      "'contact.law' = \"Hertz\": must be one of \"linear\", \"hertz\"", 1},
     {"ContactHertzConstantMissing", "contact", "hertz_constant_n_per_m1p5", "", false,
-     "missing required key 'contact.hertz_constant_n_per_m1p5' (must be a finite number > 0)",
-     1},
+     "missing required key 'contact.hertz_constant_n_per_m1p5' (must be a finite number > 0)", 1},
     {"ContactLinearStiffnessNegative", "contact", "linear_stiffness_n_per_m", "-1e9", true,
      "'contact.linear_stiffness_n_per_m' = -1000000000.0: must be a finite number >= 0", 1},
-    {"ContactUnknownKey", "contact", "hertz_constant", "8.7e10", true,
-     "unknown key 'contact.hertz_constant'", 1},
+    {"ContactUnknownKey", "contact", "hertz_constant", "8.7e10", true, "unknown key 'contact.hertz_constant'",
+     1},
     // [defect]
     {"DefectKindMissing", "defect", "kind", "", false,
      "missing required key 'defect.kind' (one of \"none\", \"step\", \"bump\", "
@@ -449,11 +439,10 @@ TEST(TrackCaseBlocks, KeysOfAnotherDefectKindAreNamedAsUnused) {
   file.set("defect", "kind", "\"none\"");
   const ReadResult r = read(file.str());
   ASSERT_EQ(r.errors.size(), 3u) << r.message();
-  EXPECT_THAT(r.message(),
-              AllOf(HasSubstr(at_line(file.line("defect", "x_m")) +
-                              "'defect.x_m' is not used with kind = \"none\": remove it"),
-                    HasSubstr("'defect.height_m' is not used with kind = \"none\""),
-                    HasSubstr("'defect.length_m' is not used with kind = \"none\"")));
+  EXPECT_THAT(r.message(), AllOf(HasSubstr(at_line(file.line("defect", "x_m")) +
+                                           "'defect.x_m' is not used with kind = \"none\": remove it"),
+                                 HasSubstr("'defect.height_m' is not used with kind = \"none\""),
+                                 HasSubstr("'defect.length_m' is not used with kind = \"none\"")));
   file.remove("defect", "x_m").remove("defect", "height_m").remove("defect", "length_m");
   const ReadResult none = read(file.str());
   EXPECT_THAT(none.errors, IsEmpty()) << none.message();
@@ -480,10 +469,9 @@ TEST(TrackCaseBlocks, AllProblemsOfSeveralBlocksAreReportedTogether) {
       .set("simulation", "max_order", "0");
   const ReadResult r = read(file.str());
   EXPECT_EQ(r.errors.size(), 4u) << r.message();
-  EXPECT_THAT(r.message(), AllOf(HasSubstr("'vehicle.speed_m_per_s' = -1.0"),
-                                 HasSubstr("'track.sleeper_count' = 1"),
-                                 HasSubstr("'contact.law' = \"quadratic\""),
-                                 HasSubstr("'simulation.max_order' = 0")));
+  EXPECT_THAT(r.message(),
+              AllOf(HasSubstr("'vehicle.speed_m_per_s' = -1.0"), HasSubstr("'track.sleeper_count' = 1"),
+                    HasSubstr("'contact.law' = \"quadratic\""), HasSubstr("'simulation.max_order' = 0")));
 }
 
 // ---- cross-block layout rules -------------------------------------------------------------
@@ -510,10 +498,10 @@ TEST(TrackCaseLayout, WheelsRunningOffTheRailNameTrack) {
   file.set("simulation", "duration_s", "4.0");
   const ReadResult r = read(file.str());
   ASSERT_EQ(r.errors.size(), 1u) << r.message();
-  EXPECT_THAT(r.errors[0], AllOf(HasSubstr("'track' has sleepers"),
-                                 HasSubstr("to 32.475 m (front axle at the end)"),
-                                 HasSubstr("raise track.sleeper_count or move "
-                                           "vehicle.front_axle_start_x_m")));
+  EXPECT_THAT(r.errors[0],
+              AllOf(HasSubstr("'track' has sleepers"), HasSubstr("to 32.475 m (front axle at the end)"),
+                    HasSubstr("raise track.sleeper_count or move "
+                              "vehicle.front_axle_start_x_m")));
   // More sleepers make the same run valid.
   file.set("track", "sleeper_count", "120");
   EXPECT_THAT(read(file.str()).errors, IsEmpty());
@@ -571,11 +559,10 @@ TEST(MeasuredProfile, NonIncreasingPositionNamesTheKeyTheFileAndTheLine) {
   const CaseText file = measured_case("profile.csv");
   const ReadResult r = read(file.str(), dir);
   ASSERT_EQ(r.errors.size(), 1u) << r.message();
-  EXPECT_THAT(r.errors[0],
-              AllOf(HasSubstr(at_line(file.line("defect", "profile_csv")) +
-                              "'defect.profile_csv' = \"profile.csv\""),
-                    HasSubstr((dir / "profile.csv").string() +
-                              ":5: x_m = 0.01: must be greater than the previous x_m = 0.01")));
+  EXPECT_THAT(r.errors[0], AllOf(HasSubstr(at_line(file.line("defect", "profile_csv")) +
+                                           "'defect.profile_csv' = \"profile.csv\""),
+                                 HasSubstr((dir / "profile.csv").string() +
+                                           ":5: x_m = 0.01: must be greater than the previous x_m = 0.01")));
 }
 
 TEST(MeasuredProfile, MissingFileNamesTheKey) {
@@ -585,8 +572,7 @@ TEST(MeasuredProfile, MissingFileNamesTheKey) {
   ASSERT_EQ(r.errors.size(), 1u) << r.message();
   EXPECT_THAT(r.errors[0], AllOf(HasSubstr(at_line(file.line("defect", "profile_csv")) +
                                            "'defect.profile_csv' = \"absent.csv\""),
-                                 HasSubstr((dir / "absent.csv").string() +
-                                           ": cannot open the CSV file")));
+                                 HasSubstr((dir / "absent.csv").string() + ": cannot open the CSV file")));
 }
 
 TEST(MeasuredProfile, MissingProfileKeyIsAnError) {
@@ -597,8 +583,8 @@ TEST(MeasuredProfile, MissingProfileKeyIsAnError) {
       .remove("defect", "length_m");
   const ReadResult r = read(file.str());
   ASSERT_EQ(r.errors.size(), 1u) << r.message();
-  EXPECT_THAT(r.errors[0], HasSubstr(at_line(file.header_line("defect")) +
-                                     "missing required key 'defect.profile_csv'"));
+  EXPECT_THAT(r.errors[0],
+              HasSubstr(at_line(file.header_line("defect")) + "missing required key 'defect.profile_csv'"));
 }
 
 TEST(MeasuredProfile, BadProfileContentsNameTheKeyAndTheFile) {
@@ -618,8 +604,7 @@ TEST(MeasuredProfile, BadProfileContentsNameTheKeyAndTheFile) {
     const ReadResult r = read(measured_case("profile.csv").str(), dir);
     ASSERT_EQ(r.errors.size(), 1u) << c.csv << "\n" << r.message();
     EXPECT_THAT(r.errors[0], AllOf(HasSubstr("'defect.profile_csv' = \"profile.csv\""),
-                                   HasSubstr((dir / "profile.csv").string()),
-                                   HasSubstr(c.expected)))
+                                   HasSubstr((dir / "profile.csv").string()), HasSubstr(c.expected)))
         << c.csv;
   }
 }
@@ -629,8 +614,8 @@ TEST(MeasuredProfile, ProfileOffTheRailNamesDefect) {
   write_text(dir / "profile.csv", "x_m,height_m\n29.0,0\n31.0,1e-4\n");
   const ReadResult r = read(measured_case("profile.csv").str(), dir);
   ASSERT_EQ(r.errors.size(), 1u) << r.message();
-  EXPECT_THAT(r.errors[0], AllOf(HasSubstr("'defect' from x = 29 m to 31 m"),
-                                 HasSubstr("does not lie on the rail")));
+  EXPECT_THAT(r.errors[0],
+              AllOf(HasSubstr("'defect' from x = 29 m to 31 m"), HasSubstr("does not lie on the rail")));
 }
 
 }  // namespace

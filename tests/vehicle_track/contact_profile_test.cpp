@@ -35,7 +35,8 @@ TEST(Contact, ControlTangentWithoutTheFactorOneAndAHalfIsDetected) {
   const double p0 = 30e3;
   const WheelRailContact hertz(model, p0);
   const double d0 = hertz.static_approach_m();
-  const double slope = (hertz.evaluate(1.0001 * d0).force_n - hertz.evaluate(0.9999 * d0).force_n) / (2e-4 * d0);
+  const double slope =
+      (hertz.evaluate(1.0001 * d0).force_n - hertz.evaluate(0.9999 * d0).force_n) / (2e-4 * d0);
   const double wrong = std::pow(model.hertz_constant_n_per_m1p5, 2.0 / 3.0) * std::cbrt(p0);  // 1.5 dropped
   EXPECT_FALSE(is_close(wrong, slope, 0.1, 0.0));
 }
@@ -110,7 +111,11 @@ TEST(RailProfile, WheelFilteringOfAStepFollowsTheCircleOverTheEdge) {
   EXPECT_TRUE(is_close(filtered.height_m(edge - 1.1 * reach), 0.0, 0.0, kGridError));
   EXPECT_TRUE(is_close(filtered.height_m(edge + 0.01), d.height_m, 0.0, kGridError));
   // Control: the unfiltered profile is far from the circle 10 mm before the edge.
-  const DefectModel raw = [&] { DefectModel copy = d; copy.wheel_radius_filter = false; return copy; }();
+  const DefectModel raw = [&] {
+    DefectModel copy = d;
+    copy.wheel_radius_filter = false;
+    return copy;
+  }();
   const RailProfile unfiltered(raw, r);
   const double expected = d.height_m - (r - std::sqrt(r * r - 0.01 * 0.01));
   EXPECT_FALSE(is_close(unfiltered.height_m(edge - 0.01), expected, 0.0, kGridError));

@@ -52,10 +52,12 @@ EnergyRun run_energy(const TrackCase& c) {
   const double e_static = system.energy_j(q0, Eigen::VectorXd::Zero(q0.size()));
   const double e0 = system.energy_j(q0, v0);
   run.initial_perturbation_j = e0 - e_static;
-  const IntegrationSummary s = integrate(system, o, limits,
+  const IntegrationSummary s = integrate(
+      system, o, limits,
       [&](double, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd&) {
         run.largest_drift_j = std::max(run.largest_drift_j, std::abs(system.energy_j(q, v) - e0));
-      }, &q0, &v0);
+      },
+      &q0, &v0);
   run.steps = s.steps;
   return run;
 }
@@ -68,7 +70,8 @@ TEST(Integration, UndampedRunConservesEnergy) {
     const EnergyRun run = run_energy(undamped_case_at_rest(law));
     EXPECT_GE(run.steps, 10000);
     EXPECT_LT(run.largest_drift_j, 1e-4 * run.initial_perturbation_j)
-        << to_string(law) << ": drift " << run.largest_drift_j << " J of " << run.initial_perturbation_j << " J";
+        << to_string(law) << ": drift " << run.largest_drift_j << " J of " << run.initial_perturbation_j
+        << " J";
     std::printf("[ energy   ] %s contact: drift %.3g of the perturbation energy over %ld steps\n",
                 to_string(law), run.largest_drift_j / run.initial_perturbation_j, run.steps);
   }
@@ -106,8 +109,10 @@ TEST(Integration, ConvergesAsTolerancesTighten) {
   const TrackResult reference = simulate_track(short_paper_case(1e-7));
   const int sleeper = TrackCase{}.track.sleeper_count / 2;  // under the defect
   std::vector<double> errors;
-  for (double rtol : {1e-3, 1e-4, 1e-5}) errors.push_back(sleeper_force_error(simulate_track(short_paper_case(rtol)), reference, sleeper));
-  std::printf("[ converge ] sleeper force error at rtol 1e-3, 1e-4, 1e-5: %.3g %.3g %.3g\n", errors[0], errors[1], errors[2]);
+  for (double rtol : {1e-3, 1e-4, 1e-5})
+    errors.push_back(sleeper_force_error(simulate_track(short_paper_case(rtol)), reference, sleeper));
+  std::printf("[ converge ] sleeper force error at rtol 1e-3, 1e-4, 1e-5: %.3g %.3g %.3g\n", errors[0],
+              errors[1], errors[2]);
   EXPECT_LT(errors[1], errors[0]);
   EXPECT_LT(errors[2], errors[1]);
   // The shipped default (1e-4) must be within 1 % of the dynamic range.
@@ -122,7 +127,8 @@ TEST(PaperCase, AxlesReachTheStepAWheelbaseApartAndTheMotorWheelHitsHarder) {
   // ramp (the wheel meets the step's edge √(2 R h) ≈ 26 mm, 3.1 ms, early) and 3 ms after the
   // step (a quarter period of the ~300 Hz wheel–rail resonance). The two peaks are L_b / V
   // apart, as the stated 0.103 s and 0.307 s are, to 1 ms.
-  const double early_s = std::sqrt(2.0 * c.vehicle.wheel_radius_m * c.defect.height_m) / c.vehicle.speed_m_per_s;
+  const double early_s =
+      std::sqrt(2.0 * c.vehicle.wheel_radius_m * c.defect.height_m) / c.vehicle.speed_m_per_s;
   std::array<double, 2> peak_time{};
   for (int w = 0; w < 2; ++w) {
     const auto& f = r.contact_force_n[w];

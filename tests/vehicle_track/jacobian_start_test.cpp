@@ -19,7 +19,8 @@ using railvib::test::is_close;
 /// −∂f/∂q from for_each_contact_stiffness as a dense matrix (rows and columns of `dofs`).
 Eigen::MatrixXd analytic_block(const CoupledSystem& s, double t, const Eigen::VectorXd& q,
                                const std::vector<int>& dofs) {
-  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(dofs.size()), static_cast<Eigen::Index>(dofs.size()));
+  Eigen::MatrixXd j =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(dofs.size()), static_cast<Eigen::Index>(dofs.size()));
   s.for_each_contact_stiffness(t, q, [&](int row, int col, double value) {
     const auto r = std::find(dofs.begin(), dofs.end(), row), c = std::find(dofs.begin(), dofs.end(), col);
     if (r != dofs.end() && c != dofs.end()) j(r - dofs.begin(), c - dofs.begin()) += value;
@@ -64,7 +65,8 @@ TEST(ContactJacobian, MatchesCentralDifferences) {
     const Eigen::MatrixXd a = analytic_block(s, t, q, dofs), n = numerical_block(s, t, q, dofs);
     // Central differences of a smooth law: truncation ~ step² F''' and rounding ~ eps F/step,
     // together below 1e-6 of the largest entry (k_H ~ 1e9 N/m).
-    EXPECT_LT((a - n).cwiseAbs().maxCoeff(), 1e-6 * a.cwiseAbs().maxCoeff()) << to_string(law) << "\n" << a - n;
+    EXPECT_LT((a - n).cwiseAbs().maxCoeff(), 1e-6 * a.cwiseAbs().maxCoeff()) << to_string(law) << "\n"
+                                                                             << a - n;
     // Control: a Jacobian with the wheel–rail coupling of the wrong sign must fail the check.
     Eigen::MatrixXd wrong = a;
     wrong.block(0, 4, 4, 1) *= -1.0;  // front rail rows, front wheel column
@@ -90,7 +92,8 @@ TEST(QuasiStaticStart, RemovesTheStartUpTransient) {
   // passing (13.9 Hz) and the wheel following the curvature of its own deflection bowl,
   // V² w'' ≈ 0.06 m/s²: the peak acceleration must be at most half (measured: 0.45).
   const double smooth = start_transient(true), at_rest = start_transient(false);
-  std::printf("[ start    ] peak front-wheel acceleration, quasi-static %.4g m/s², at rest %.4g m/s²\n", smooth, at_rest);
+  std::printf("[ start    ] peak front-wheel acceleration, quasi-static %.4g m/s², at rest %.4g m/s²\n",
+              smooth, at_rest);
   EXPECT_LT(smooth, 0.5 * at_rest);
 }
 
@@ -102,15 +105,20 @@ TEST(ShippedCase, BuiltInDefaultsAreTheValuesOfTheCaseFile) {
   const TrackCase d;
   const VehicleModel &fv = file.vehicle, &dv = d.vehicle;
   for (auto [a, b] : std::vector<std::pair<double, double>>{
-           {fv.speed_m_per_s, dv.speed_m_per_s}, {fv.carbody_mass_kg, dv.carbody_mass_kg},
-           {fv.bogie_mass_kg, dv.bogie_mass_kg}, {fv.bogie_pitch_inertia_kg_m2, dv.bogie_pitch_inertia_kg_m2},
-           {fv.wheelbase_m, dv.wheelbase_m}, {fv.front_axle_mass_kg, dv.front_axle_mass_kg},
-           {fv.rear_axle_mass_kg, dv.rear_axle_mass_kg}, {fv.motor_mass_kg, dv.motor_mass_kg},
+           {fv.speed_m_per_s, dv.speed_m_per_s},
+           {fv.carbody_mass_kg, dv.carbody_mass_kg},
+           {fv.bogie_mass_kg, dv.bogie_mass_kg},
+           {fv.bogie_pitch_inertia_kg_m2, dv.bogie_pitch_inertia_kg_m2},
+           {fv.wheelbase_m, dv.wheelbase_m},
+           {fv.front_axle_mass_kg, dv.front_axle_mass_kg},
+           {fv.rear_axle_mass_kg, dv.rear_axle_mass_kg},
+           {fv.motor_mass_kg, dv.motor_mass_kg},
            {fv.primary_stiffness_n_per_m, dv.primary_stiffness_n_per_m},
            {fv.primary_damping_n_s_per_m, dv.primary_damping_n_s_per_m},
            {fv.secondary_stiffness_n_per_m, dv.secondary_stiffness_n_per_m},
            {fv.secondary_damping_n_s_per_m, dv.secondary_damping_n_s_per_m},
-           {fv.wheel_radius_m, dv.wheel_radius_m}, {fv.front_axle_start_x_m, dv.front_axle_start_x_m},
+           {fv.wheel_radius_m, dv.wheel_radius_m},
+           {fv.front_axle_start_x_m, dv.front_axle_start_x_m},
            {fv.gravity_m_per_s2, dv.gravity_m_per_s2}}) {
     EXPECT_EQ(a, b);
   }
@@ -119,10 +127,12 @@ TEST(ShippedCase, BuiltInDefaultsAreTheValuesOfTheCaseFile) {
   EXPECT_EQ(ft.elements_per_span, dt.elements_per_span);
   EXPECT_EQ(ft.rails_per_sleeper, dt.rails_per_sleeper);
   for (auto [a, b] : std::vector<std::pair<double, double>>{
-           {ft.sleeper_spacing_m, dt.sleeper_spacing_m}, {ft.rail_youngs_modulus_pa, dt.rail_youngs_modulus_pa},
+           {ft.sleeper_spacing_m, dt.sleeper_spacing_m},
+           {ft.rail_youngs_modulus_pa, dt.rail_youngs_modulus_pa},
            {ft.rail_second_moment_m4, dt.rail_second_moment_m4},
            {ft.rail_mass_per_length_kg_per_m, dt.rail_mass_per_length_kg_per_m},
-           {ft.sleeper_mass_kg, dt.sleeper_mass_kg}, {ft.railpad_stiffness_n_per_m, dt.railpad_stiffness_n_per_m},
+           {ft.sleeper_mass_kg, dt.sleeper_mass_kg},
+           {ft.railpad_stiffness_n_per_m, dt.railpad_stiffness_n_per_m},
            {ft.railpad_damping_n_s_per_m, dt.railpad_damping_n_s_per_m},
            {ft.ballast_stiffness_n_per_m, dt.ballast_stiffness_n_per_m},
            {ft.ballast_damping_n_s_per_m, dt.ballast_damping_n_s_per_m},

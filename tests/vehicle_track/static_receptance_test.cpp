@@ -74,7 +74,8 @@ TEST(Receptance, MidspanPeakIsThePinnedPinnedResonance) {
   // f_pp = (π/d)² √(EI/m) / 2π: 1422.8 Hz for UIC60 on 0.6 m spans; the issue asks for 2 %.
   const TrackModel m;
   const double ei = m.rail_youngs_modulus_pa * m.rail_second_moment_m4;
-  const double f_pp = std::pow(kPi / m.sleeper_spacing_m, 2) * std::sqrt(ei / m.rail_mass_per_length_kg_per_m) / (2 * kPi);
+  const double f_pp =
+      std::pow(kPi / m.sleeper_spacing_m, 2) * std::sqrt(ei / m.rail_mass_per_length_kg_per_m) / (2 * kPi);
   const auto mid = track_receptance(m, ReceptancePosition::midspan, 1000.0, 2000.0, 1.0);
   const auto peak = std::max_element(mid.begin(), mid.end(), [](const auto& a, const auto& b) {
     return std::abs(a.receptance_m_per_n) < std::abs(b.receptance_m_per_n);
@@ -82,9 +83,12 @@ TEST(Receptance, MidspanPeakIsThePinnedPinnedResonance) {
   EXPECT_TRUE(is_close(peak->frequency_hz, f_pp, 0.02, 0.0));
   // The mode has nodes at the sleepers: at f_pp mid-span moves several times more than the rail
   // above a sleeper (5.2 for this track; bound 3).
-  const auto at_mid = track_receptance(m, ReceptancePosition::midspan, peak->frequency_hz, peak->frequency_hz, 1.0);
-  const auto at_sleeper = track_receptance(m, ReceptancePosition::sleeper, peak->frequency_hz, peak->frequency_hz, 1.0);
-  EXPECT_GT(std::abs(at_mid.front().receptance_m_per_n), 3.0 * std::abs(at_sleeper.front().receptance_m_per_n));
+  const auto at_mid =
+      track_receptance(m, ReceptancePosition::midspan, peak->frequency_hz, peak->frequency_hz, 1.0);
+  const auto at_sleeper =
+      track_receptance(m, ReceptancePosition::sleeper, peak->frequency_hz, peak->frequency_hz, 1.0);
+  EXPECT_GT(std::abs(at_mid.front().receptance_m_per_n),
+            3.0 * std::abs(at_sleeper.front().receptance_m_per_n));
   // Control: a span of 0.55 m moves the peak by 19 %, outside the 2 % band.
   EXPECT_FALSE(is_close(peak->frequency_hz, f_pp * std::pow(0.6 / 0.55, 2), 0.02, 0.0));
 }
@@ -110,8 +114,9 @@ TEST(Receptance, TimeDomainImpulseResponseMatchesFrequencyDomain) {
   const double x = receptance_point_x_m(m, ReceptancePosition::midspan);
   const double width = 2e-3, amplitude = 10e3;
   const PointLoad pulse{x, [=](double t) {
-    return (t > 0.0 && t < width) ? amplitude * std::pow(std::sin(kPi * t / width), 2) : 0.0;
-  }};
+                          return (t > 0.0 && t < width) ? amplitude * std::pow(std::sin(kPi * t / width), 2)
+                                                        : 0.0;
+                        }};
   const CoupledSystem system(m, {pulse});
   IntegrationOptions o;
   o.duration_s = 0.2;
@@ -123,12 +128,13 @@ TEST(Receptance, TimeDomainImpulseResponseMatchesFrequencyDomain) {
   limits.default_s = limits.defect_s = 2e-5;
   const RailPoint point = system.track().locate(x);
   std::vector<double> w, p;
-  (void)integrate(system, o, limits, [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd&, const Eigen::VectorXd&) {
-    double deflection = 0.0;
-    for (int a = 0; a < 4; ++a) deflection += point.shape[a] * q[point.dofs[a]];
-    w.push_back(-deflection);  // downward, as the force
-    p.push_back(pulse.force_n_of_time(t));
-  });
+  (void)integrate(system, o, limits,
+                  [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+                    double deflection = 0.0;
+                    for (int a = 0; a < 4; ++a) deflection += point.shape[a] * q[point.dofs[a]];
+                    w.push_back(-deflection);  // downward, as the force
+                    p.push_back(pulse.force_n_of_time(t));
+                  });
   const Spectrum wf = real_fourier_transform(w, o.output_step_s);
   const Spectrum pf = real_fourier_transform(p, o.output_step_s);
   int compared = 0, conjugate_mismatches = 0;

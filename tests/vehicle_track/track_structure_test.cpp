@@ -32,7 +32,8 @@ TEST(TrackStructure, MassOfARigidTranslationIsRailPlusSleepers) {
   for (int j = 0; j < track.rail_node_count(); ++j) u[TrackStructure::rail_deflection_dof(j)] = 1.0;
   for (int k = 0; k < model.sleeper_count; ++k) u[track.sleeper_dof(k)] = 1.0;
   const double rail_length = (model.sleeper_count - 1) * model.sleeper_spacing_m;
-  const double expected = model.rail_mass_per_length_kg_per_m * rail_length + model.sleeper_count * model.sleeper_mass_kg;
+  const double expected =
+      model.rail_mass_per_length_kg_per_m * rail_length + model.sleeper_count * model.sleeper_mass_kg;
   EXPECT_TRUE(is_close(u.dot(track.mass() * u), expected, kRoundoff, 0.0));
 }
 

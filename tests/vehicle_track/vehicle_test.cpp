@@ -28,7 +28,8 @@ std::array<double, 2> closed_form_bounce_hz(const VehicleModel& v) {
 /// Pitch with the wheels held: J ω² = 2 k_1 (L/2)².
 double closed_form_pitch_hz(const VehicleModel& v, double lever_arm_m) {
   return std::sqrt(2.0 * v.primary_stiffness_n_per_m * lever_arm_m * lever_arm_m /
-                   v.bogie_pitch_inertia_kg_m2) / kTwoPi;
+                   v.bogie_pitch_inertia_kg_m2) /
+         kTwoPi;
 }
 
 // The eigen-solution and the quadratic's roots differ only by rounding: 1e-10 relative.
@@ -44,7 +45,8 @@ TEST(VehicleModes, MatchClosedFormForBounceAndPitch) {
     const double pitch = closed_form_pitch_hz(v, 0.5 * v.wheelbase_m);
     std::vector<double> expected{bounce[0], bounce[1], pitch};
     std::sort(expected.begin(), expected.end());
-    for (int i = 0; i < 3; ++i) EXPECT_TRUE(is_close(modes[i], expected[i], kEigenTolerance, 0.0)) << "mode " << i;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_TRUE(is_close(modes[i], expected[i], kEigenTolerance, 0.0)) << "mode " << i;
   }
 }
 

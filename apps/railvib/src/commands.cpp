@@ -99,12 +99,14 @@ void print_derived(const vt::TrackCase& c, const std::vector<SoilLayer>& layers,
 }
 
 void check_frequency_grid(double fmin, double fmax, double df) {
-  if (!(fmin >= 0.0) || !std::isfinite(fmin)) throw InvalidInput(fmt::format("--fmin = {}: must be >= 0 Hz", fmin));
+  if (!(fmin >= 0.0) || !std::isfinite(fmin))
+    throw InvalidInput(fmt::format("--fmin = {}: must be >= 0 Hz", fmin));
   if (!(df > 0.0) || !std::isfinite(df)) throw InvalidInput(fmt::format("--df = {}: must be > 0 Hz", df));
   if (!(fmax > fmin) || !std::isfinite(fmax)) {
     throw InvalidInput(fmt::format("--fmax = {}: must be > fmin = {} Hz", fmax, fmin));
   }
-  if ((fmax - fmin) / df > 1e6) throw InvalidInput(fmt::format("--df = {}: gives more than 10^6 frequencies", df));
+  if ((fmax - fmin) / df > 1e6)
+    throw InvalidInput(fmt::format("--df = {}: gives more than 10^6 frequencies", df));
 }
 
 }  // namespace
@@ -155,17 +157,20 @@ int run_track(const TrackArgs& args) {
   if (c.contact.law == vt::ContactLaw::linear) {
     for (int w = 0; w < 2; ++w) {
       if (s.min_contact_force_n[w] < 0.0) {
-        spdlog::warn("the linear contact law pulled the {} wheel down with {:.1f} N: the wheel would "
-                     "have left the rail; contact.law = \"hertz\" models the loss of contact",
-                     w == 0 ? "front" : "rear", -s.min_contact_force_n[w]);
+        spdlog::warn(
+            "the linear contact law pulled the {} wheel down with {:.1f} N: the wheel would "
+            "have left the rail; contact.law = \"hertz\" models the loss of contact",
+            w == 0 ? "front" : "rear", -s.min_contact_force_n[w]);
       }
     }
   }
   for (int w = 0; w < 2; ++w) {
     const double t = s.defect_times_s[w];
     if (c.defect.kind != vt::DefectKind::none && !(t >= 0.0 && t <= c.integration.duration_s)) {
-      spdlog::warn("the {} wheel does not reach the defect during the run (it would at t = {:.4g} s, "
-                   "simulation.duration_s = {} s)", w == 0 ? "front" : "rear", t, c.integration.duration_s);
+      spdlog::warn(
+          "the {} wheel does not reach the defect during the run (it would at t = {:.4g} s, "
+          "simulation.duration_s = {} s)",
+          w == 0 ? "front" : "rear", t, c.integration.duration_s);
     }
   }
   vt::RunInfo run;
@@ -194,7 +199,8 @@ int run_receptance(const ReceptanceArgs& args) {
     } else if (*args.position == "sleeper") {
       r.position = vt::ReceptancePosition::sleeper;
     } else {
-      throw InvalidInput(fmt::format("--position = \"{}\": must be \"midspan\" or \"sleeper\"", *args.position));
+      throw InvalidInput(
+          fmt::format("--position = \"{}\": must be \"midspan\" or \"sleeper\"", *args.position));
     }
   }
   r.fmin_hz = args.fmin_hz.value_or(r.fmin_hz);

@@ -11,8 +11,9 @@
 
 int main(int argc, char** argv) {
   using namespace railvib::app;
-  CLI::App app{"railvib: ground vibration from railway vehicles crossing track defects.\n"
-               "Without CASE, a command uses the embedded Brussels T2000 case."};
+  CLI::App app{
+      "railvib: ground vibration from railway vehicles crossing track defects.\n"
+      "Without CASE, a command uses the embedded Brussels T2000 case."};
   app.set_version_flag("--version", std::string("railvib ") + RAILVIB_VERSION);
   app.require_subcommand(1);
   bool quiet = false;
@@ -32,14 +33,13 @@ int main(int argc, char** argv) {
   track_cmd->add_option("--out", track.out_dir, "Output folder")->required();
 
   ReceptanceArgs receptance;
-  auto* receptance_cmd = app.add_subcommand(
-      "receptance", "Compute the track's vertical receptance (rail displacement / force)");
+  auto* receptance_cmd =
+      app.add_subcommand("receptance", "Compute the track's vertical receptance (rail displacement / force)");
   receptance_cmd->add_option("CASE", receptance.case_file, "Case file (TOML)")->check(CLI::ExistingFile);
   receptance_cmd->add_option("--fmin", receptance.fmin_hz, "Lowest frequency [Hz] (default: case)");
   receptance_cmd->add_option("--fmax", receptance.fmax_hz, "Highest frequency [Hz] (default: case)");
   receptance_cmd->add_option("--df", receptance.df_hz, "Frequency step [Hz] (default: case)");
-  receptance_cmd->add_option("--position", receptance.position,
-                             "midspan | sleeper (default: case)");
+  receptance_cmd->add_option("--position", receptance.position, "midspan | sleeper (default: case)");
   receptance_cmd->add_option("--out", receptance.out_file, "Output CSV file")->required();
 
   try {

@@ -3,11 +3,11 @@
 
 #include <fmt/format.h>
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "railvib/common/errors.hpp"
 
@@ -20,9 +20,7 @@ Bounds Bounds::non_negative() { return {0.0, std::numeric_limits<double>::infini
 Bounds Bounds::greater_than(double lower) {
   return {lower, std::numeric_limits<double>::infinity(), false, true};
 }
-Bounds Bounds::at_least(double lower) {
-  return {lower, std::numeric_limits<double>::infinity(), true, true};
-}
+Bounds Bounds::at_least(double lower) { return {lower, std::numeric_limits<double>::infinity(), true, true}; }
 Bounds Bounds::closed(double lower, double upper) { return {lower, upper, true, true}; }
 Bounds Bounds::left_open(double lower, double upper) { return {lower, upper, false, true}; }
 Bounds Bounds::open(double lower, double upper) { return {lower, upper, false, false}; }
@@ -38,8 +36,8 @@ std::string Bounds::describe() const {
   const bool has_lower = std::isfinite(lower);
   const bool has_upper = std::isfinite(upper);
   if (has_lower && has_upper) {
-    return fmt::format("must be a finite number in {}{:g}, {:g}{}", lower_inclusive ? "[" : "(",
-                       lower, upper, upper_inclusive ? "]" : ")");
+    return fmt::format("must be a finite number in {}{:g}, {:g}{}", lower_inclusive ? "[" : "(", lower, upper,
+                       upper_inclusive ? "]" : ")");
   }
   if (has_lower) return fmt::format("must be a finite number {} {:g}", lower_inclusive ? ">=" : ">", lower);
   if (has_upper) return fmt::format("must be a finite number {} {:g}", upper_inclusive ? "<=" : "<", upper);
@@ -79,16 +77,24 @@ std::string describe_value(const toml::node& node) {
 
 std::string type_name(const toml::node& node) {
   switch (node.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
     case toml::node_type::date:
     case toml::node_type::time:
-    case toml::node_type::date_time: return "a date/time";
-    case toml::node_type::none: return "nothing";
+    case toml::node_type::date_time:
+      return "a date/time";
+    case toml::node_type::none:
+      return "nothing";
   }
   return "unknown";
 }
@@ -124,8 +130,8 @@ CaseDocument CaseDocument::parse_string(std::string_view text, const std::string
   try {
     impl->table = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    throw InvalidInput(fmt::format("{}:{}: not valid TOML: {}", source_name,
-                                   e.source().begin.line, e.description()));
+    throw InvalidInput(
+        fmt::format("{}:{}: not valid TOML: {}", source_name, e.source().begin.line, e.description()));
   }
   return CaseDocument(std::move(impl));
 }
@@ -162,8 +168,7 @@ void CaseDocument::throw_if_errors() const {
 
 // ---- Table --------------------------------------------------------------------------------
 
-CaseTable::CaseTable(CaseDocument* document, const void* table, std::string path,
-                     std::size_t line)
+CaseTable::CaseTable(CaseDocument* document, const void* table, std::string path, std::size_t line)
     : document_(document), table_(table), path_(std::move(path)), line_(line) {}
 
 std::string CaseTable::key_path(std::string_view key) const {
@@ -190,16 +195,14 @@ void CaseTable::reject_unused(std::string_view key, const std::string& context) 
 void CaseTable::error(std::string_view key, const std::string& message) {
   const auto* n = static_cast<const toml::node*>(node(key));
   const std::size_t line = n ? line_of(*n) : line_;
-  document_->add_error(
-      fmt::format("{}:{}: '{}' {}", document_->source_name(), line, key_path(key), message));
+  document_->add_error(fmt::format("{}:{}: '{}' {}", document_->source_name(), line, key_path(key), message));
 }
 
 double CaseTable::required_number(std::string_view key, const Bounds& bounds) {
   if (!has(key)) {
     mark_read(key);
-    document_->add_error(fmt::format("{}:{}: missing required key '{}' ({})",
-                                     document_->source_name(), line_, key_path(key),
-                                     bounds.describe()));
+    document_->add_error(fmt::format("{}:{}: missing required key '{}' ({})", document_->source_name(), line_,
+                                     key_path(key), bounds.describe()));
     return std::isfinite(bounds.lower) ? bounds.lower : 0.0;
   }
   return optional_number(key, bounds).value_or(std::isfinite(bounds.lower) ? bounds.lower : 0.0);
@@ -229,8 +232,7 @@ std::optional<double> CaseTable::optional_number(std::string_view key, const Bou
   return value;
 }
 
-std::int64_t CaseTable::required_integer(std::string_view key, std::int64_t min,
-                                         std::int64_t max) {
+std::int64_t CaseTable::required_integer(std::string_view key, std::int64_t min, std::int64_t max) {
   if (!has(key)) {
     mark_read(key);
     document_->add_error(fmt::format("{}:{}: missing required key '{}' (an integer in [{}, {}])",
@@ -240,8 +242,8 @@ std::int64_t CaseTable::required_integer(std::string_view key, std::int64_t min,
   return integer(key, min, min, max);
 }
 
-std::int64_t CaseTable::integer(std::string_view key, std::int64_t default_value,
-                                std::int64_t min, std::int64_t max) {
+std::int64_t CaseTable::integer(std::string_view key, std::int64_t default_value, std::int64_t min,
+                                std::int64_t max) {
   mark_read(key);
   const auto* n = static_cast<const toml::node*>(node(key));
   if (!n) return default_value;
@@ -269,8 +271,7 @@ bool CaseTable::boolean(std::string_view key, bool default_value) {
   return b->get();
 }
 
-std::string CaseTable::required_choice(std::string_view key,
-                                       const std::vector<std::string>& choices) {
+std::string CaseTable::required_choice(std::string_view key, const std::vector<std::string>& choices) {
   if (!has(key)) {
     mark_read(key);
     document_->add_error(fmt::format("{}:{}: missing required key '{}' (one of \"{}\")",
@@ -288,8 +289,7 @@ std::string CaseTable::choice(std::string_view key, const std::string& default_v
   if (!n) return default_value;
   const auto s = n->as_string();
   if (!s || std::find(choices.begin(), choices.end(), s->get()) == choices.end()) {
-    error(key, fmt::format("= {}: must be one of \"{}\"", describe_value(*n),
-                           fmt::join(choices, "\", \"")));
+    error(key, fmt::format("= {}: must be one of \"{}\"", describe_value(*n), fmt::join(choices, "\", \"")));
     return default_value;
   }
   return s->get();
@@ -332,8 +332,8 @@ std::optional<CaseTable> CaseTable::table(std::string_view key) {
 CaseTable CaseTable::required_table(std::string_view key) {
   if (auto t = table(key)) return *t;
   if (!has(key)) {
-    document_->add_error(fmt::format("{}: missing required block [{}]", document_->source_name(),
-                                     key_path(key)));
+    document_->add_error(
+        fmt::format("{}: missing required block [{}]", document_->source_name(), key_path(key)));
   }
   static const toml::table kEmpty;  // immutable, shared by all documents
   return CaseTable(document_, &kEmpty, key_path(key), line_);
@@ -346,14 +346,12 @@ std::vector<CaseTable> CaseTable::tables(std::string_view key) {
   if (!n) return result;
   const auto* array = n->as_array();
   if (!array || !array->is_array_of_tables()) {
-    error(key, fmt::format("is {}: must be an array of tables [[{}]]", type_name(*n),
-                           key_path(key)));
+    error(key, fmt::format("is {}: must be an array of tables [[{}]]", type_name(*n), key_path(key)));
     return result;
   }
   for (std::size_t i = 0; i < array->size(); ++i) {
     const auto* t = (*array)[i].as_table();
-    result.push_back(
-        CaseTable(document_, t, fmt::format("{}[{}]", key_path(key), i), line_of(*t)));
+    result.push_back(CaseTable(document_, t, fmt::format("{}[{}]", key_path(key), i), line_of(*t)));
   }
   return result;
 }
@@ -371,8 +369,8 @@ void CaseTable::reject_unknown_keys() {
         hint = fmt::format("; did you mean '{}'?", known);
       }
     }
-    document_->add_error(fmt::format("{}:{}: unknown key '{}'{}", document_->source_name(),
-                                     line_of(v), key_path(key), hint));
+    document_->add_error(
+        fmt::format("{}:{}: unknown key '{}'{}", document_->source_name(), line_of(v), key_path(key), hint));
   }
 }
 

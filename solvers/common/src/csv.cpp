@@ -38,12 +38,11 @@ const std::vector<double>& CsvTable::column(const std::string& name) const {
   for (std::size_t j = 0; j < header.size(); ++j) {
     if (header[j] == name) return columns[j];
   }
-  throw InvalidInput(fmt::format("{}: no column '{}' (the header has: {})", source, name,
-                                 fmt::join(header, ", ")));
+  throw InvalidInput(
+      fmt::format("{}: no column '{}' (the header has: {})", source, name, fmt::join(header, ", ")));
 }
 
-CsvTable read_csv(const std::filesystem::path& path,
-                  const std::vector<std::string>& required_columns) {
+CsvTable read_csv(const std::filesystem::path& path, const std::vector<std::string>& required_columns) {
   std::ifstream in(path);
   if (!in) throw InvalidInput(fmt::format("{}: cannot open the CSV file", path.string()));
   CsvTable table;
@@ -61,8 +60,8 @@ CsvTable read_csv(const std::filesystem::path& path,
       continue;
     }
     if (fields.size() != table.header.size()) {
-      throw InvalidInput(fmt::format("{}:{}: {} fields, the header has {} columns", table.source,
-                                     line_number, fields.size(), table.header.size()));
+      throw InvalidInput(fmt::format("{}:{}: {} fields, the header has {} columns", table.source, line_number,
+                                     fields.size(), table.header.size()));
     }
     for (std::size_t j = 0; j < fields.size(); ++j) {
       double value = 0.0;
@@ -70,12 +69,12 @@ CsvTable read_csv(const std::filesystem::path& path,
       const char* end = begin + fields[j].size();
       const auto [ptr, ec] = std::from_chars(begin, end, value);
       if (ec != std::errc() || ptr != end || fields[j].empty()) {
-        throw InvalidInput(fmt::format("{}:{}: column '{}' = \"{}\": must be a number",
-                                       table.source, line_number, table.header[j], fields[j]));
+        throw InvalidInput(fmt::format("{}:{}: column '{}' = \"{}\": must be a number", table.source,
+                                       line_number, table.header[j], fields[j]));
       }
       if (!std::isfinite(value)) {
-        throw InvalidInput(fmt::format("{}:{}: column '{}' = {}: must be finite", table.source,
-                                       line_number, table.header[j], fields[j]));
+        throw InvalidInput(fmt::format("{}:{}: column '{}' = {}: must be finite", table.source, line_number,
+                                       table.header[j], fields[j]));
       }
       table.columns[j].push_back(value);
     }
@@ -106,8 +105,8 @@ StagedOutput::StagedOutput(std::filesystem::path directory) : directory_(std::mo
   std::error_code ec;
   std::filesystem::create_directories(directory_, ec);
   if (ec) {
-    throw InvalidInput(fmt::format("{}: cannot create the output folder: {}", directory_.string(),
-                                   ec.message()));
+    throw InvalidInput(
+        fmt::format("{}: cannot create the output folder: {}", directory_.string(), ec.message()));
   }
 }
 
@@ -119,8 +118,7 @@ StagedOutput::~StagedOutput() {
   }
 }
 
-void StagedOutput::add(const std::string& file_name,
-                       const std::function<void(std::ostream&)>& write) {
+void StagedOutput::add(const std::string& file_name, const std::function<void(std::ostream&)>& write) {
   const auto final_path = directory_ / file_name;
   const auto tmp = directory_ / fmt::format(".{}.tmp-{}", file_name, ::getpid());
   {

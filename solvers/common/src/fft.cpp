@@ -10,9 +10,9 @@
 
 namespace railvib {
 
-Spectrum real_fourier_transform(const std::vector<double>& samples, double dt_s,
-                                std::size_t padded_length) {
-  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) throw std::invalid_argument("real_fourier_transform: dt_s must be > 0");
+Spectrum real_fourier_transform(const std::vector<double>& samples, double dt_s, std::size_t padded_length) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s))
+    throw std::invalid_argument("real_fourier_transform: dt_s must be > 0");
   const std::size_t n = std::max(samples.size(), padded_length);
   Spectrum s;
   if (n == 0) return s;

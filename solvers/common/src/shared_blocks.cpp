@@ -30,8 +30,9 @@ std::vector<SoilLayer> read_soil_layers(CaseTable& root) {
     const bool is_halfspace = i + 1 == entries.size();
     if (is_halfspace) {
       if (t.has("thickness_m")) {
-        t.error("thickness_m", "is given for the last layer: the last layer is the halfspace and "
-                               "has no thickness");
+        t.error("thickness_m",
+                "is given for the last layer: the last layer is the halfspace and "
+                "has no thickness");
       }
       t.skip("thickness_m");
     } else {

@@ -12,27 +12,36 @@ namespace railvib::vehicle_track {
 
 const char* to_string(ContactLaw law) {
   switch (law) {
-    case ContactLaw::linear: return "linear";
-    case ContactLaw::hertz: return "hertz";
+    case ContactLaw::linear:
+      return "linear";
+    case ContactLaw::hertz:
+      return "hertz";
   }
   throw NotImplemented("to_string(ContactLaw)");
 }
 
 const char* to_string(DefectKind kind) {
   switch (kind) {
-    case DefectKind::none: return "none";
-    case DefectKind::step: return "step";
-    case DefectKind::bump: return "bump";
-    case DefectKind::dipped_joint: return "dipped_joint";
-    case DefectKind::measured: return "measured";
+    case DefectKind::none:
+      return "none";
+    case DefectKind::step:
+      return "step";
+    case DefectKind::bump:
+      return "bump";
+    case DefectKind::dipped_joint:
+      return "dipped_joint";
+    case DefectKind::measured:
+      return "measured";
   }
   throw NotImplemented("to_string(DefectKind)");
 }
 
 const char* to_string(ReceptancePosition position) {
   switch (position) {
-    case ReceptancePosition::sleeper: return "sleeper";
-    case ReceptancePosition::midspan: return "midspan";
+    case ReceptancePosition::sleeper:
+      return "sleeper";
+    case ReceptancePosition::midspan:
+      return "midspan";
   }
   throw NotImplemented("to_string(ReceptancePosition)");
 }
@@ -52,8 +61,7 @@ VehicleModel read_vehicle(CaseTable& t) {
   v.primary_stiffness_n_per_m = t.required_number("primary_stiffness_n_per_m", Bounds::positive());
   v.primary_damping_n_s_per_m = t.required_number("primary_damping_n_s_per_m", Bounds::non_negative());
   v.secondary_stiffness_n_per_m = t.required_number("secondary_stiffness_n_per_m", Bounds::positive());
-  v.secondary_damping_n_s_per_m =
-      t.required_number("secondary_damping_n_s_per_m", Bounds::non_negative());
+  v.secondary_damping_n_s_per_m = t.required_number("secondary_damping_n_s_per_m", Bounds::non_negative());
   v.wheel_radius_m = t.required_number("wheel_radius_m", Bounds::left_open(0.0, 2.0));
   v.front_axle_start_x_m = t.required_number("front_axle_start_x_m", {});
   v.gravity_m_per_s2 = t.number("gravity_m_per_s2", 9.81, Bounds::closed(0.0, 100.0));
@@ -68,8 +76,7 @@ TrackModel read_track(CaseTable& t) {
   m.elements_per_span = static_cast<int>(t.integer("elements_per_span", 4, 1, 64));
   m.rail_youngs_modulus_pa = t.required_number("rail_youngs_modulus_pa", Bounds::positive());
   m.rail_second_moment_m4 = t.required_number("rail_second_moment_m4", Bounds::positive());
-  m.rail_mass_per_length_kg_per_m =
-      t.required_number("rail_mass_per_length_kg_per_m", Bounds::positive());
+  m.rail_mass_per_length_kg_per_m = t.required_number("rail_mass_per_length_kg_per_m", Bounds::positive());
   m.sleeper_mass_kg = t.required_number("sleeper_mass_kg", Bounds::positive());
   m.railpad_stiffness_n_per_m = t.required_number("railpad_stiffness_n_per_m", Bounds::positive());
   m.railpad_damping_n_s_per_m = t.required_number("railpad_damping_n_s_per_m", Bounds::non_negative());
@@ -83,8 +90,7 @@ TrackModel read_track(CaseTable& t) {
 
 ContactModel read_contact(CaseTable& t) {
   ContactModel c;
-  c.law = t.choice("law", "linear", {"linear", "hertz"}) == "hertz" ? ContactLaw::hertz
-                                                                    : ContactLaw::linear;
+  c.law = t.choice("law", "linear", {"linear", "hertz"}) == "hertz" ? ContactLaw::hertz : ContactLaw::linear;
   c.hertz_constant_n_per_m1p5 = t.required_number("hertz_constant_n_per_m1p5", Bounds::positive());
   c.linear_stiffness_n_per_m = t.number("linear_stiffness_n_per_m", 0.0, Bounds::non_negative());
   t.reject_unknown_keys();
@@ -97,20 +103,19 @@ void read_profile(const std::filesystem::path& path, DefectModel& d) {
   d.profile_x_m = csv.column("x_m");
   d.profile_height_m = csv.column("height_m");
   if (csv.row_count() < 2) {
-    throw InvalidInput(fmt::format("{}: {} data rows: a profile needs at least 2", csv.source,
-                                   csv.row_count()));
+    throw InvalidInput(
+        fmt::format("{}: {} data rows: a profile needs at least 2", csv.source, csv.row_count()));
   }
   for (std::size_t i = 1; i < csv.row_count(); ++i) {
     if (!(d.profile_x_m[i] > d.profile_x_m[i - 1])) {
       throw InvalidInput(fmt::format("{}:{}: x_m = {}: must be greater than the previous x_m = {}",
-                                     csv.source, csv.lines[i], d.profile_x_m[i],
-                                     d.profile_x_m[i - 1]));
+                                     csv.source, csv.lines[i], d.profile_x_m[i], d.profile_x_m[i - 1]));
     }
   }
   for (std::size_t i = 0; i < csv.row_count(); ++i) {
     if (std::abs(d.profile_height_m[i]) > 0.05) {
-      throw InvalidInput(fmt::format("{}:{}: height_m = {}: must be within ±0.05 m", csv.source,
-                                     csv.lines[i], d.profile_height_m[i]));
+      throw InvalidInput(fmt::format("{}:{}: height_m = {}: must be within ±0.05 m", csv.source, csv.lines[i],
+                                     d.profile_height_m[i]));
     }
   }
 }
@@ -130,8 +135,7 @@ void reject_unused_defect_keys(CaseTable& t, const std::string& kind,
 DefectModel read_defect(CaseDocument& document, CaseTable& t) {
   DefectModel d;
   const std::size_t errors_before = document.errors().size();
-  const std::string kind =
-      t.required_choice("kind", {"none", "step", "bump", "dipped_joint", "measured"});
+  const std::string kind = t.required_choice("kind", {"none", "step", "bump", "dipped_joint", "measured"});
   const bool kind_valid = document.errors().size() == errors_before;
   d.wheel_radius_filter = t.boolean("wheel_radius_filter", false);
   if (!kind_valid) {
@@ -157,12 +161,10 @@ DefectModel read_defect(CaseDocument& document, CaseTable& t) {
     }
   } else {
     reject_unused_defect_keys(t, kind, {"profile_csv"});
-    d.kind = kind == "step" ? DefectKind::step
-             : kind == "bump" ? DefectKind::bump
-                              : DefectKind::dipped_joint;
+    d.kind = kind == "step" ? DefectKind::step : kind == "bump" ? DefectKind::bump : DefectKind::dipped_joint;
     d.x_m = t.required_number("x_m", {});
-    const Bounds height_rule = d.kind == DefectKind::step ? Bounds::closed(-0.05, 0.05)
-                                                          : Bounds::left_open(0.0, 0.05);
+    const Bounds height_rule =
+        d.kind == DefectKind::step ? Bounds::closed(-0.05, 0.05) : Bounds::left_open(0.0, 0.05);
     d.height_m = t.required_number("height_m", height_rule);
     if (d.kind == DefectKind::step && d.height_m == 0.0 && t.has("height_m")) {
       t.error("height_m", "= 0: a step must have a non-zero height (use kind = \"none\")");
@@ -221,17 +223,18 @@ void check_layout(CaseTable& root, const TrackCase& c) {
   const double front_end =
       c.vehicle.front_axle_start_x_m + c.vehicle.speed_m_per_s * c.integration.duration_s;
   if (rear_start < rail_start + margin || front_end > rail_end - margin) {
-    root.error("track", fmt::format(
-        "has sleepers from x = {:.3f} m to {:.3f} m, but the wheels run from x = {:.3f} m (rear "
-        "axle at t = 0) to {:.3f} m (front axle at the end): the wheels must stay two spans "
-        "inside the rail; raise track.sleeper_count or move vehicle.front_axle_start_x_m",
-        rail_start, rail_end, rear_start, front_end));
+    root.error(
+        "track",
+        fmt::format("has sleepers from x = {:.3f} m to {:.3f} m, but the wheels run from x = {:.3f} m (rear "
+                    "axle at t = 0) to {:.3f} m (front axle at the end): the wheels must stay two spans "
+                    "inside the rail; raise track.sleeper_count or move vehicle.front_axle_start_x_m",
+                    rail_start, rail_end, rear_start, front_end));
   }
   if (c.defect.kind != DefectKind::none) {
     if (c.defect.x_m < rail_start || c.defect.x_m + c.defect.length_m > rail_end) {
-      root.error("defect", fmt::format(
-          "from x = {} m to {} m does not lie on the rail ({:.3f} m to {:.3f} m)", c.defect.x_m,
-          c.defect.x_m + c.defect.length_m, rail_start, rail_end));
+      root.error("defect",
+                 fmt::format("from x = {} m to {} m does not lie on the rail ({:.3f} m to {:.3f} m)",
+                             c.defect.x_m, c.defect.x_m + c.defect.length_m, rail_start, rail_end));
     }
   }
 }

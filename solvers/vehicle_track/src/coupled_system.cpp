@@ -13,8 +13,7 @@ namespace railvib::vehicle_track {
 
 namespace {
 
-std::array<WheelRailContact, 2> make_contacts(const ContactModel& model,
-                                              const std::array<double, 2>& loads) {
+std::array<WheelRailContact, 2> make_contacts(const ContactModel& model, const std::array<double, 2>& loads) {
   return {WheelRailContact(model, loads[0]), WheelRailContact(model, loads[1])};
 }
 
@@ -102,9 +101,8 @@ void CoupledSystem::external_forces(double t, const Eigen::Ref<const Eigen::Vect
   }
 }
 
-void CoupledSystem::for_each_contact_stiffness(
-    double t, const Eigen::Ref<const Eigen::VectorXd>& q,
-    const std::function<void(int, int, double)>& add) const {
+void CoupledSystem::for_each_contact_stiffness(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                               const std::function<void(int, int, double)>& add) const {
   if (!has_vehicle_) return;
   for (int w = 0; w < 2; ++w) {
     const ContactState s = contact_state(w, q, t);
@@ -115,7 +113,8 @@ void CoupledSystem::for_each_contact_stiffness(
     for (int a = 0; a < 4; ++a) {
       add(zw, s.point.dofs[a], -k * s.point.shape[a]);
       add(s.point.dofs[a], zw, -k * s.point.shape[a]);
-      for (int b = 0; b < 4; ++b) add(s.point.dofs[a], s.point.dofs[b], k * s.point.shape[a] * s.point.shape[b]);
+      for (int b = 0; b < 4; ++b)
+        add(s.point.dofs[a], s.point.dofs[b], k * s.point.shape[a] * s.point.shape[b]);
     }
   }
 }
@@ -131,7 +130,8 @@ void CoupledSystem::for_each_contact_pattern_entry(double t_end,
     const int first = track_.locate(std::max(x0, track_.rail_start_x_m())).element;
     const int last = track_.locate(std::min(x1, track_.rail_end_x_m())).element;
     for (int zw : {vehicle_dof(kFrontWheel), vehicle_dof(kRearWheel)}) {
-      for (int r = 2 * std::max(first - 1, 0); r <= std::min(2 * last + 5, 2 * track_.rail_node_count() - 1); ++r) {
+      for (int r = 2 * std::max(first - 1, 0); r <= std::min(2 * last + 5, 2 * track_.rail_node_count() - 1);
+           ++r) {
         add(zw, r);
         add(r, zw);
       }
@@ -186,10 +186,10 @@ Eigen::VectorXd CoupledSystem::static_equilibrium(double t) const {
     // Converged when the correction is at the level of the solve's rounding (1e-9 of |q|).
     if (last_correction <= 1e-15 + 1e-9 * q.lpNorm<Eigen::Infinity>()) return q;
   }
-  throw NumericalError(fmt::format(
-      "static equilibrium did not converge in {} Newton iterations (last correction {:.3g} m); "
-      "check the contact constants and the defect height at the start position",
-      kMaxIterations, last_correction));
+  throw NumericalError(
+      fmt::format("static equilibrium did not converge in {} Newton iterations (last correction {:.3g} m); "
+                  "check the contact constants and the defect height at the start position",
+                  kMaxIterations, last_correction));
 }
 
 double CoupledSystem::energy_j(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {

@@ -23,9 +23,7 @@ void inverse(N_Vector x, N_Vector z) { as_array(z) = as_array(x).inverse(); }
 void add_constant(N_Vector x, sunrealtype b, N_Vector z) { as_array(z) = as_array(x) + b; }
 sunrealtype dot(N_Vector x, N_Vector y) { return (as_array(x) * as_array(y)).sum(); }
 sunrealtype max_norm(N_Vector x) { return NV_LENGTH_S(x) ? as_array(x).abs().maxCoeff() : 0.0; }
-sunrealtype weighted_square_sum(N_Vector x, N_Vector w) {
-  return (as_array(x) * as_array(w)).square().sum();
-}
+sunrealtype weighted_square_sum(N_Vector x, N_Vector w) { return (as_array(x) * as_array(w)).square().sum(); }
 sunrealtype weighted_rms_norm(N_Vector x, N_Vector w) {
   return std::sqrt(weighted_square_sum(x, w) / static_cast<double>(NV_LENGTH_S(x)));
 }

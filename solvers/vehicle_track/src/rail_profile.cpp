@@ -27,10 +27,12 @@ RailProfile::RailProfile(const DefectModel& defect, double wheel_radius_m) : def
       break;
     case DefectKind::measured: {
       const auto& x = defect.profile_x_m;
-      for (std::size_t i = 1; i < x.size(); ++i) shortest_feature_m_ = std::min(shortest_feature_m_, x[i] - x[i - 1]);
+      for (std::size_t i = 1; i < x.size(); ++i)
+        shortest_feature_m_ = std::min(shortest_feature_m_, x[i] - x[i - 1]);
       start_x_m_ = x.front();
       end_x = x.back();
-      const auto [lo, hi] = std::minmax_element(defect.profile_height_m.begin(), defect.profile_height_m.end());
+      const auto [lo, hi] =
+          std::minmax_element(defect.profile_height_m.begin(), defect.profile_height_m.end());
       height_range = *hi - *lo;
       break;
     }
@@ -70,8 +72,7 @@ RailProfile::RailProfile(const DefectModel& defect, double wheel_radius_m) : def
   end_x_m_ = x1;
 }
 
-double RailProfile::interpolate(const std::vector<double>& x, const std::vector<double>& y,
-                                double at) {
+double RailProfile::interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
   if (at <= x.front()) return y.front();
   if (at >= x.back()) return y.back();
   const auto it = std::upper_bound(x.begin(), x.end(), at);

@@ -12,8 +12,10 @@ namespace railvib::vehicle_track {
 
 double receptance_point_x_m(const TrackModel& track, ReceptancePosition position) {
   switch (position) {
-    case ReceptancePosition::sleeper: return 0.0;
-    case ReceptancePosition::midspan: return 0.5 * track.sleeper_spacing_m;
+    case ReceptancePosition::sleeper:
+      return 0.0;
+    case ReceptancePosition::midspan:
+      return 0.5 * track.sleeper_spacing_m;
   }
   throw NotImplemented("receptance_point_x_m");
 }

@@ -11,8 +11,8 @@
 #include <Eigen/SparseLU>
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 
 #include "eigen_vector_ops.hpp"
@@ -21,10 +21,11 @@
 namespace railvib::vehicle_track {
 
 std::string IntegrationSummary::brief_report() const {
-  return fmt::format("{} steps (max {:.3g} s, at the defect {:.3g} s, last {:.3g} s), {} residuals, {} Jacobians, {} "
-                     "Newton iterations, {} error-test and {} convergence failures, {:.3f} s wall",
-                     steps, max_step_s, defect_max_step_s, last_step_s, residual_evaluations, jacobian_evaluations,
-                     nonlinear_iterations, error_test_failures, convergence_failures, wall_time_s);
+  return fmt::format(
+      "{} steps (max {:.3g} s, at the defect {:.3g} s, last {:.3g} s), {} residuals, {} Jacobians, {} "
+      "Newton iterations, {} error-test and {} convergence failures, {:.3f} s wall",
+      steps, max_step_s, defect_max_step_s, last_step_s, residual_evaluations, jacobian_evaluations,
+      nonlinear_iterations, error_test_failures, convergence_failures, wall_time_s);
 }
 
 double StepLimits::limit_s(double t0, double t1) const {
@@ -38,7 +39,8 @@ StepLimits step_limits(const CoupledSystem& system, const IntegrationOptions& op
   StepLimits limits;
   const double speed = system.has_vehicle() ? system.vehicle().speed_m_per_s : 0.0;
   limits.default_s = 1e-3;
-  if (speed > 0.0) limits.default_s = std::min(limits.default_s, system.track().model().sleeper_spacing_m / (20.0 * speed));
+  if (speed > 0.0)
+    limits.default_s = std::min(limits.default_s, system.track().model().sleeper_spacing_m / (20.0 * speed));
   if (options.max_step_s > 0.0) limits.default_s = options.max_step_s;
   limits.defect_s = limits.default_s;
   const RailProfile* profile = system.has_vehicle() ? &system.profile() : nullptr;
@@ -106,7 +108,6 @@ struct JacobianTemplate {
   }
 };
 
-
 JacobianTemplate make_jacobian_template(const CoupledSystem& system, double t_end) {
   const int n = system.dof_count();
   std::vector<Eigen::Triplet<double>> a, b;
@@ -132,9 +133,8 @@ JacobianTemplate make_jacobian_template(const CoupledSystem& system, double t_en
   add_block(system.damping(), n, n, a);
   add_block(system.mass(), n, n, b);
   system.for_each_contact_pattern_entry(t_end, [&](int row, int col) { add_pattern(n + row, col); });
-  system.for_each_contact_stiffness(0.0, Eigen::VectorXd::Zero(n), [&](int row, int col, double) {
-    add_pattern(n + row, col);
-  });
+  system.for_each_contact_stiffness(0.0, Eigen::VectorXd::Zero(n),
+                                    [&](int row, int col, double) { add_pattern(n + row, col); });
   JacobianTemplate t;
   t.n = n;
   t.a.resize(2 * n, 2 * n);
@@ -192,9 +192,8 @@ int jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector, N_Vec
   }
   const Eigen::Map<const Eigen::VectorXd> q(N_VGetArrayPointer(y), n);
   try {
-    p.system->for_each_contact_stiffness(t, q, [&](int row, int col, double value) {
-      values[tpl.index(n + row, col)] += value;
-    });
+    p.system->for_each_contact_stiffness(
+        t, q, [&](int row, int col, double value) { values[tpl.index(n + row, col)] += value; });
   } catch (const std::exception&) {
     return -1;
   }
@@ -205,8 +204,7 @@ int jacobian_callback(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector, N_Vec
 Eigen::VectorXd quasi_static_velocity(const CoupledSystem& system, double speed_m_per_s) {
   if (!system.has_vehicle() || speed_m_per_s <= 0.0) return Eigen::VectorXd::Zero(system.dof_count());
   const double epsilon_s = 1e-3 * system.track().element_length_m() / speed_m_per_s;
-  return (system.static_equilibrium(epsilon_s) - system.static_equilibrium(-epsilon_s)) /
-         (2.0 * epsilon_s);
+  return (system.static_equilibrium(epsilon_s) - system.static_equilibrium(-epsilon_s)) / (2.0 * epsilon_s);
 }
 
 }  // namespace
@@ -287,11 +285,11 @@ IntegrationSummary integrate(const CoupledSystem& system, const IntegrationOptio
     if (flag < 0) {
       long steps = 0;
       IDAGetNumSteps(mem, &steps);
-      throw NumericalError(fmt::format(
-          "the time integration failed at t = {:.6g} s after {} steps: {} ({}); "
-          "try a smaller simulation.max_step_s, a looser simulation.relative_tolerance, "
-          "or a larger simulation.max_steps",
-          t_reached, steps, flag_name(flag), flag));
+      throw NumericalError(
+          fmt::format("the time integration failed at t = {:.6g} s after {} steps: {} ({}); "
+                      "try a smaller simulation.max_step_s, a looser simulation.relative_tolerance, "
+                      "or a larger simulation.max_steps",
+                      t_reached, steps, flag_name(flag), flag));
     }
     long steps_so_far = 0;
     IDAGetNumSteps(mem, &steps_so_far);
@@ -313,8 +311,7 @@ IntegrationSummary integrate(const CoupledSystem& system, const IntegrationOptio
   IDAGetNumErrTestFails(mem, &summary.error_test_failures);
   IDAGetNumNonlinSolvConvFails(mem, &summary.convergence_failures);
   IDAGetLastStep(mem, &summary.last_step_s);
-  summary.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
 }
 

@@ -47,10 +47,10 @@ TrackResult simulate_track(const TrackCase& c) {
   s.end_deflection_ratio = end_deflection_ratio(c);
   constexpr double kEndRatioLimit = 1e-2;
   if (s.end_deflection_ratio > kEndRatioLimit) {
-    throw InvalidInput(fmt::format(
-        "'track.sleeper_count' = {}: the static rail deflection at the rail ends is {:.2g} of "
-        "its peak (must be <= {:g}): the ends would disturb the result; add sleepers",
-        sleepers, s.end_deflection_ratio, kEndRatioLimit));
+    throw InvalidInput(
+        fmt::format("'track.sleeper_count' = {}: the static rail deflection at the rail ends is {:.2g} of "
+                    "its peak (must be <= {:g}): the ends would disturb the result; add sleepers",
+                    sleepers, s.end_deflection_ratio, kEndRatioLimit));
   }
 
   s.vehicle_modes_hz = vehicle_modes_hz(c.vehicle);
@@ -65,10 +65,10 @@ TrackResult simulate_track(const TrackCase& c) {
   }
   s.vehicle_modes_on_contact_springs_hz =
       vehicle_modes_on_contact_springs_hz(c.vehicle, s.contact_stiffness_n_per_m);
-  s.static_vehicle_load_n = c.vehicle.gravity_m_per_s2 *
-                            (c.vehicle.carbody_mass_kg + c.vehicle.bogie_mass_kg +
-                             c.vehicle.front_axle_mass_kg + c.vehicle.rear_axle_mass_kg +
-                             c.vehicle.motor_mass_kg);
+  s.static_vehicle_load_n =
+      c.vehicle.gravity_m_per_s2 *
+      (c.vehicle.carbody_mass_kg + c.vehicle.bogie_mass_kg + c.vehicle.front_axle_mass_kg +
+       c.vehicle.rear_axle_mass_kg + c.vehicle.motor_mass_kg);
   for (int k = 0; k < sleepers; ++k) r.sleeper_x_m.push_back(c.track.sleeper_x_m(k));
   r.sleeper_force_n.resize(static_cast<std::size_t>(sleepers));
 
@@ -93,7 +93,8 @@ TrackResult simulate_track(const TrackCase& c) {
   r.integration = integrate(system, c.integration, step_limits(system, c.integration), observer);
 
   s.static_sleeper_force_sum_n = 0.0;
-  for (int k = 0; k < sleepers; ++k) s.static_sleeper_force_sum_n += r.sleeper_force_n[static_cast<std::size_t>(k)].front();
+  for (int k = 0; k < sleepers; ++k)
+    s.static_sleeper_force_sum_n += r.sleeper_force_n[static_cast<std::size_t>(k)].front();
   for (int w = 0; w < 2; ++w) {
     for (double f : r.contact_force_n[w]) {
       s.peak_contact_force_n[w] = std::max(s.peak_contact_force_n[w], f);
@@ -114,7 +115,8 @@ TrackResult simulate_track(const TrackCase& c) {
   if (motor.size() > 8) {
     std::size_t padded = 1;
     while (padded < 8 * motor.size()) padded *= 2;
-    const Spectrum spectrum = real_fourier_transform(hann_windowed(motor), c.integration.output_step_s, padded);
+    const Spectrum spectrum =
+        real_fourier_transform(hann_windowed(motor), c.integration.output_step_s, padded);
     // Peaks closer than 25 % to a larger one are fringes of the same resonance (two impacts
     // 0.2 s apart ripple the spectrum every 5 Hz).
     s.motor_acceleration_dominant_frequencies_hz = dominant_frequencies_hz(spectrum, 0.5, 1000.0, 5, 0.25);
@@ -132,36 +134,51 @@ nlohmann::json resolved_case(const TrackCase& c) {
   const IntegrationOptions& o = c.integration;
   nlohmann::json j;
   j["title"] = c.title;
-  j["vehicle"] = {{"speed_m_per_s", v.speed_m_per_s}, {"carbody_mass_kg", v.carbody_mass_kg},
-                  {"bogie_mass_kg", v.bogie_mass_kg}, {"bogie_pitch_inertia_kg_m2", v.bogie_pitch_inertia_kg_m2},
-                  {"wheelbase_m", v.wheelbase_m}, {"front_axle_mass_kg", v.front_axle_mass_kg},
-                  {"rear_axle_mass_kg", v.rear_axle_mass_kg}, {"motor_mass_kg", v.motor_mass_kg},
+  j["vehicle"] = {{"speed_m_per_s", v.speed_m_per_s},
+                  {"carbody_mass_kg", v.carbody_mass_kg},
+                  {"bogie_mass_kg", v.bogie_mass_kg},
+                  {"bogie_pitch_inertia_kg_m2", v.bogie_pitch_inertia_kg_m2},
+                  {"wheelbase_m", v.wheelbase_m},
+                  {"front_axle_mass_kg", v.front_axle_mass_kg},
+                  {"rear_axle_mass_kg", v.rear_axle_mass_kg},
+                  {"motor_mass_kg", v.motor_mass_kg},
                   {"primary_stiffness_n_per_m", v.primary_stiffness_n_per_m},
                   {"primary_damping_n_s_per_m", v.primary_damping_n_s_per_m},
                   {"secondary_stiffness_n_per_m", v.secondary_stiffness_n_per_m},
                   {"secondary_damping_n_s_per_m", v.secondary_damping_n_s_per_m},
-                  {"wheel_radius_m", v.wheel_radius_m}, {"front_axle_start_x_m", v.front_axle_start_x_m},
+                  {"wheel_radius_m", v.wheel_radius_m},
+                  {"front_axle_start_x_m", v.front_axle_start_x_m},
                   {"gravity_m_per_s2", v.gravity_m_per_s2}};
-  j["track"] = {{"sleeper_count", t.sleeper_count}, {"sleeper_spacing_m", t.sleeper_spacing_m},
-                {"elements_per_span", t.elements_per_span}, {"rail_youngs_modulus_pa", t.rail_youngs_modulus_pa},
+  j["track"] = {{"sleeper_count", t.sleeper_count},
+                {"sleeper_spacing_m", t.sleeper_spacing_m},
+                {"elements_per_span", t.elements_per_span},
+                {"rail_youngs_modulus_pa", t.rail_youngs_modulus_pa},
                 {"rail_second_moment_m4", t.rail_second_moment_m4},
                 {"rail_mass_per_length_kg_per_m", t.rail_mass_per_length_kg_per_m},
-                {"sleeper_mass_kg", t.sleeper_mass_kg}, {"railpad_stiffness_n_per_m", t.railpad_stiffness_n_per_m},
+                {"sleeper_mass_kg", t.sleeper_mass_kg},
+                {"railpad_stiffness_n_per_m", t.railpad_stiffness_n_per_m},
                 {"railpad_damping_n_s_per_m", t.railpad_damping_n_s_per_m},
                 {"ballast_stiffness_n_per_m", t.ballast_stiffness_n_per_m},
                 {"ballast_damping_n_s_per_m", t.ballast_damping_n_s_per_m},
-                {"rail_damping_ratio", t.rail_damping_ratio}, {"rails_per_sleeper", t.rails_per_sleeper}};
+                {"rail_damping_ratio", t.rail_damping_ratio},
+                {"rails_per_sleeper", t.rails_per_sleeper}};
   j["contact"] = {{"law", to_string(c.contact.law)},
                   {"hertz_constant_n_per_m1p5", c.contact.hertz_constant_n_per_m1p5},
                   {"linear_stiffness_n_per_m", c.contact.linear_stiffness_n_per_m}};
-  j["defect"] = {{"kind", to_string(d.kind)}, {"x_m", d.x_m}, {"height_m", d.height_m},
-                 {"length_m", d.length_m}, {"wheel_radius_filter", d.wheel_radius_filter},
+  j["defect"] = {{"kind", to_string(d.kind)},
+                 {"x_m", d.x_m},
+                 {"height_m", d.height_m},
+                 {"length_m", d.length_m},
+                 {"wheel_radius_filter", d.wheel_radius_filter},
                  {"profile_points", d.profile_x_m.size()}};
-  j["simulation"] = {{"duration_s", o.duration_s}, {"output_step_s", o.output_step_s},
+  j["simulation"] = {{"duration_s", o.duration_s},
+                     {"output_step_s", o.output_step_s},
                      {"relative_tolerance", o.relative_tolerance},
                      {"displacement_tolerance_m", o.displacement_tolerance_m},
                      {"velocity_tolerance_m_per_s", o.velocity_tolerance_m_per_s},
-                     {"max_step_s", o.max_step_s}, {"max_steps", o.max_steps}, {"max_order", o.max_order},
+                     {"max_step_s", o.max_step_s},
+                     {"max_steps", o.max_steps},
+                     {"max_order", o.max_order},
                      {"quasi_static_start", o.quasi_static_start}};
   return j;
 }
@@ -244,18 +261,19 @@ void write_track_outputs(const TrackResult& r, const TrackCase& c, const RunInfo
         "force of the whole sleeper on the soil, positive downward, including the static vehicle "
         "load and excluding the track's self-weight";
     const IntegrationSummary& i = r.integration;
-    j["integration"] = {{"method", fmt::format("SUNDIALS IDA (variable-step BDF, orders 1-{}), KLU sparse direct solver",
-                                               c.integration.max_order)},
-                        {"steps", i.steps},
-                        {"residual_evaluations", i.residual_evaluations},
-                        {"jacobian_evaluations", i.jacobian_evaluations},
-                        {"nonlinear_iterations", i.nonlinear_iterations},
-                        {"error_test_failures", i.error_test_failures},
-                        {"convergence_failures", i.convergence_failures},
-                        {"max_step_s", i.max_step_s},
-                        {"defect_max_step_s", i.defect_max_step_s},
-                        {"relative_tolerance", c.integration.relative_tolerance},
-                        {"wall_time_s", i.wall_time_s}};
+    j["integration"] = {
+        {"method", fmt::format("SUNDIALS IDA (variable-step BDF, orders 1-{}), KLU sparse direct solver",
+                               c.integration.max_order)},
+        {"steps", i.steps},
+        {"residual_evaluations", i.residual_evaluations},
+        {"jacobian_evaluations", i.jacobian_evaluations},
+        {"nonlinear_iterations", i.nonlinear_iterations},
+        {"error_test_failures", i.error_test_failures},
+        {"convergence_failures", i.convergence_failures},
+        {"max_step_s", i.max_step_s},
+        {"defect_max_step_s", i.defect_max_step_s},
+        {"relative_tolerance", c.integration.relative_tolerance},
+        {"wall_time_s", i.wall_time_s}};
     o << j.dump(2) << '\n';
   });
   out.commit();

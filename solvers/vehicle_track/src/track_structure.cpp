@@ -12,14 +12,14 @@ namespace railvib::vehicle_track {
 
 double TrackModel::pinned_pinned_rad_per_s() const {
   const double ratio = std::numbers::pi / sleeper_spacing_m;
-  return ratio * ratio * std::sqrt(rail_youngs_modulus_pa * rail_second_moment_m4 / rail_mass_per_length_kg_per_m);
+  return ratio * ratio *
+         std::sqrt(rail_youngs_modulus_pa * rail_second_moment_m4 / rail_mass_per_length_kg_per_m);
 }
 
 std::array<double, 4> hermite_shape(double xi, double h) {
   const double xi2 = xi * xi;
   const double xi3 = xi2 * xi;
-  return {1.0 - 3.0 * xi2 + 2.0 * xi3, h * (xi - 2.0 * xi2 + xi3), 3.0 * xi2 - 2.0 * xi3,
-          h * (xi3 - xi2)};
+  return {1.0 - 3.0 * xi2 + 2.0 * xi3, h * (xi - 2.0 * xi2 + xi3), 3.0 * xi2 - 2.0 * xi3, h * (xi3 - xi2)};
 }
 
 TrackStructure::TrackStructure(const TrackModel& model) : model_(model) {
@@ -83,9 +83,10 @@ RailPoint TrackStructure::locate(double x_m) const {
   const double s = (x_m - rail_start_x_m()) / element_length_m_;
   const double tolerance = 1e-9;
   if (!(s >= -tolerance && s <= element_count() + tolerance)) {
-    throw InvalidInput(fmt::format("x = {} m is off the modelled rail ({} m to {} m): raise "
-                                   "track.sleeper_count",
-                                   x_m, rail_start_x_m(), rail_end_x_m()));
+    throw InvalidInput(
+        fmt::format("x = {} m is off the modelled rail ({} m to {} m): raise "
+                    "track.sleeper_count",
+                    x_m, rail_start_x_m(), rail_end_x_m()));
   }
   RailPoint p;
   p.element = std::min(std::max(static_cast<int>(std::floor(s)), 0), element_count() - 1);
@@ -95,8 +96,7 @@ RailPoint TrackStructure::locate(double x_m) const {
   return p;
 }
 
-Eigen::VectorXd TrackStructure::sleeper_forces_n(const Eigen::VectorXd& q,
-                                                 const Eigen::VectorXd& v) const {
+Eigen::VectorXd TrackStructure::sleeper_forces_n(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
   Eigen::VectorXd f(model_.sleeper_count);
   for (int k = 0; k < model_.sleeper_count; ++k) {
     const int s = sleeper_dof(k);

@@ -44,7 +44,7 @@ VehicleMatrices vehicle_matrices(const VehicleModel& v) {
   front[kBogie] = 1.0;
   front[kPitch] = half_base;
   front[kFrontWheel] = -1.0;
-  Vector5 rear = Vector5::Zero();   // z_b − θ L/2 − z_2
+  Vector5 rear = Vector5::Zero();  // z_b − θ L/2 − z_2
   rear[kBogie] = 1.0;
   rear[kPitch] = -half_base;
   rear[kRearWheel] = -1.0;

@@ -52,9 +52,7 @@ void run_track_case(benchmark::State& state, const TrackCase& track_case) {
   state.counters["sleepers"] = benchmark::Counter(static_cast<double>(track_case.track.sleeper_count));
 }
 
-void BM_VehicleTrack_PaperCase(benchmark::State& state) {
-  run_track_case(state, TrackCase{});
-}
+void BM_VehicleTrack_PaperCase(benchmark::State& state) { run_track_case(state, TrackCase{}); }
 BENCHMARK(BM_VehicleTrack_PaperCase)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_VehicleTrack_SleeperCount(benchmark::State& state) {
@@ -76,18 +74,17 @@ void BM_VehicleTrack_Receptance(benchmark::State& state) {
   const TrackModel track;
   std::size_t frequencies = 0;
   for (auto _ : state) {
-    auto samples = track_receptance(track, ReceptancePosition::midspan, kReceptanceFminHz,
-                                    kReceptanceFmaxHz, kReceptanceDfHz);
+    auto samples = track_receptance(track, ReceptancePosition::midspan, kReceptanceFminHz, kReceptanceFmaxHz,
+                                    kReceptanceDfHz);
     frequencies = samples.size();
     benchmark::DoNotOptimize(samples.data());
     benchmark::ClobberMemory();
   }
   state.counters["frequencies"] = benchmark::Counter(static_cast<double>(frequencies));
-  state.counters["frequencies_per_second"] = benchmark::Counter(
-      static_cast<double>(frequencies) * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate);
-  state.counters["dofs"] = benchmark::Counter(
-      static_cast<double>(CoupledSystem(track, {}).dof_count()));
+  state.counters["frequencies_per_second"] =
+      benchmark::Counter(static_cast<double>(frequencies) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+  state.counters["dofs"] = benchmark::Counter(static_cast<double>(CoupledSystem(track, {}).dof_count()));
 }
 BENCHMARK(BM_VehicleTrack_Receptance)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -99,13 +96,12 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   const railvib::vehicle_track::TrackCase paper_case;
   benchmark::AddCustomContext("railvib.case", paper_case.title);
-  benchmark::AddCustomContext(
-      "railvib.paper_case",
-      "duration_s=" + std::to_string(paper_case.integration.duration_s) +
-          " sleepers=" + std::to_string(paper_case.track.sleeper_count) +
-          " elements_per_span=" + std::to_string(paper_case.track.elements_per_span) +
-          " contact=" + railvib::vehicle_track::to_string(paper_case.contact.law) +
-          " defect=" + railvib::vehicle_track::to_string(paper_case.defect.kind));
+  benchmark::AddCustomContext("railvib.paper_case",
+                              "duration_s=" + std::to_string(paper_case.integration.duration_s) +
+                                  " sleepers=" + std::to_string(paper_case.track.sleeper_count) +
+                                  " elements_per_span=" + std::to_string(paper_case.track.elements_per_span) +
+                                  " contact=" + railvib::vehicle_track::to_string(paper_case.contact.law) +
+                                  " defect=" + railvib::vehicle_track::to_string(paper_case.defect.kind));
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -26,13 +26,13 @@ struct Bounds {
   bool lower_inclusive = true;
   bool upper_inclusive = true;
 
-  static Bounds positive();                           ///< > 0
-  static Bounds non_negative();                       ///< >= 0
-  static Bounds greater_than(double lower);           ///< > lower
-  static Bounds at_least(double lower);               ///< >= lower
-  static Bounds closed(double lower, double upper);   ///< [lower, upper]
-  static Bounds left_open(double lower, double upper);///< (lower, upper]
-  static Bounds open(double lower, double upper);     ///< (lower, upper)
+  static Bounds positive();                             ///< > 0
+  static Bounds non_negative();                         ///< >= 0
+  static Bounds greater_than(double lower);             ///< > lower
+  static Bounds at_least(double lower);                 ///< >= lower
+  static Bounds closed(double lower, double upper);     ///< [lower, upper]
+  static Bounds left_open(double lower, double upper);  ///< (lower, upper]
+  static Bounds open(double lower, double upper);       ///< (lower, upper)
 
   [[nodiscard]] bool contains(double value) const;
   /// The rule in words for error messages, e.g. "must be > 0" or "must be in [0, 0.5)".
@@ -58,8 +58,7 @@ class CaseTable {
 
   /// A required or optional integer in [min, max].
   std::int64_t required_integer(std::string_view key, std::int64_t min, std::int64_t max);
-  std::int64_t integer(std::string_view key, std::int64_t default_value, std::int64_t min,
-                       std::int64_t max);
+  std::int64_t integer(std::string_view key, std::int64_t default_value, std::int64_t min, std::int64_t max);
 
   bool boolean(std::string_view key, bool default_value);
 

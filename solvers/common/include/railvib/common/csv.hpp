@@ -15,10 +15,10 @@ namespace railvib {
 
 /// A numeric CSV table, column-wise.
 struct CsvTable {
-  std::string source;                       ///< file name, for messages
-  std::vector<std::string> header;          ///< column names
-  std::vector<std::vector<double>> columns; ///< columns[j][i]: row i of column j
-  std::vector<std::size_t> lines;           ///< file line of each row (1-based)
+  std::string source;                        ///< file name, for messages
+  std::vector<std::string> header;           ///< column names
+  std::vector<std::vector<double>> columns;  ///< columns[j][i]: row i of column j
+  std::vector<std::size_t> lines;            ///< file line of each row (1-based)
 
   [[nodiscard]] std::size_t row_count() const { return lines.size(); }
   /// The column named `name`; throws InvalidInput naming the file and the columns it has.

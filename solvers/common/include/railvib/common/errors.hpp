@@ -41,9 +41,9 @@ namespace railvib::detail {
 }  // namespace railvib::detail
 
 /// An internal invariant checked in every build; throws std::logic_error with the location.
-#define RAILVIB_VERIFY(condition, message)                                                \
-  do {                                                                                    \
-    if (!(condition)) {                                                                   \
+#define RAILVIB_VERIFY(condition, message)                                                      \
+  do {                                                                                          \
+    if (!(condition)) {                                                                         \
       ::railvib::detail::verify_failed(#condition, (message), std::source_location::current()); \
-    }                                                                                     \
+    }                                                                                           \
   } while (false)

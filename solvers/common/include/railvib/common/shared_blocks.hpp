@@ -15,10 +15,10 @@ namespace railvib {
 struct SoilLayer {
   /// Thickness [m]; infinity for the halfspace (the last layer, which has no thickness key).
   double thickness_m = std::numeric_limits<double>::infinity();
-  double youngs_modulus_pa = 250e6;    ///< E [Pa]; > 0
-  double poisson_ratio = 0.3;          ///< ν [-]; in [0, 0.5)
-  double density_kg_per_m3 = 1500.0;   ///< ρ [kg/m³]; > 0
-  double damping_ratio = 0.0;          ///< hysteretic β [-] (a fraction); in [0, 0.5)
+  double youngs_modulus_pa = 250e6;   ///< E [Pa]; > 0
+  double poisson_ratio = 0.3;         ///< ν [-]; in [0, 0.5)
+  double density_kg_per_m3 = 1500.0;  ///< ρ [kg/m³]; > 0
+  double damping_ratio = 0.0;         ///< hysteretic β [-] (a fraction); in [0, 0.5)
 
   /// Shear modulus G = E / (2 (1 + ν)) [Pa].
   [[nodiscard]] double shear_modulus_pa() const;

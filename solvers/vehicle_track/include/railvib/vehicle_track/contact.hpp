@@ -10,8 +10,8 @@
 namespace railvib::vehicle_track {
 
 struct ContactForce {
-  double force_n = 0.0;              ///< F, compression positive [N]
-  double stiffness_n_per_m = 0.0;    ///< dF/dδ [N/m]
+  double force_n = 0.0;            ///< F, compression positive [N]
+  double stiffness_n_per_m = 0.0;  ///< dF/dδ [N/m]
 };
 
 /// The contact law of one wheel, set up about its static load P_0.

@@ -30,24 +30,24 @@ struct VehicleModel {
   double secondary_stiffness_n_per_m = 9.94e5;  ///< k_2 per bogie [N/m]
   double secondary_damping_n_s_per_m = 3.65e4;  ///< c_2 per bogie [N s/m]
   double wheel_radius_m = 0.34;                 ///< R_w, for geometric filtering [m]
-  double front_axle_start_x_m = -0.8583;         ///< x of the front axle at t = 0 [m]
+  double front_axle_start_x_m = -0.8583;        ///< x of the front axle at t = 0 [m]
   double gravity_m_per_s2 = 9.81;               ///< g [m/s²]
 };
 
 /// Ballasted track: Euler–Bernoulli rail (Hermite elements) on discrete sleepers. Sleeper k
 /// (0-based) lies at x_k = (k − ⌊N/2⌋) d, so the centre sleeper is at x = 0.
 struct TrackModel {
-  int sleeper_count = 100;                          ///< N
-  double sleeper_spacing_m = 0.60;                  ///< d [m]
-  int elements_per_span = 4;                        ///< N_n rail elements between sleepers
-  double rail_youngs_modulus_pa = 2.10e11;          ///< E_r [Pa]
-  double rail_second_moment_m4 = 3.055e-5;          ///< I [m⁴]
-  double rail_mass_per_length_kg_per_m = 60.34;     ///< m_r [kg/m]
-  double sleeper_mass_kg = 125.5;                   ///< m_s, half sleeper [kg]
-  double railpad_stiffness_n_per_m = 6.5e7;         ///< k_p per rail seat [N/m]
-  double railpad_damping_n_s_per_m = 7.5e4;         ///< c_p per rail seat [N s/m]
-  double ballast_stiffness_n_per_m = 1.3775e8;      ///< k_b per half sleeper [N/m]
-  double ballast_damping_n_s_per_m = 5.88e4;        ///< c_b per half sleeper [N s/m]
+  int sleeper_count = 100;                       ///< N
+  double sleeper_spacing_m = 0.60;               ///< d [m]
+  int elements_per_span = 4;                     ///< N_n rail elements between sleepers
+  double rail_youngs_modulus_pa = 2.10e11;       ///< E_r [Pa]
+  double rail_second_moment_m4 = 3.055e-5;       ///< I [m⁴]
+  double rail_mass_per_length_kg_per_m = 60.34;  ///< m_r [kg/m]
+  double sleeper_mass_kg = 125.5;                ///< m_s, half sleeper [kg]
+  double railpad_stiffness_n_per_m = 6.5e7;      ///< k_p per rail seat [N/m]
+  double railpad_damping_n_s_per_m = 7.5e4;      ///< c_p per rail seat [N s/m]
+  double ballast_stiffness_n_per_m = 1.3775e8;   ///< k_b per half sleeper [N/m]
+  double ballast_damping_n_s_per_m = 5.88e4;     ///< c_b per half sleeper [N s/m]
   /// Rail damping ratio ζ_r at the pinned–pinned frequency ω_pp, as stiffness-proportional
   /// damping C_rail = (2 ζ_r / ω_pp) K_rail, so ζ(ω) = ζ_r ω / ω_pp [-]; 0.01 ≈ loss factor 0.02.
   double rail_damping_ratio = 0.01;
@@ -58,9 +58,7 @@ struct TrackModel {
   /// Pinned–pinned angular frequency ω_pp = (π/d)² √(EI/m) [rad/s].
   [[nodiscard]] double pinned_pinned_rad_per_s() const;
 
-  [[nodiscard]] double sleeper_x_m(int k) const {
-    return (k - sleeper_count / 2) * sleeper_spacing_m;
-  }
+  [[nodiscard]] double sleeper_x_m(int k) const { return (k - sleeper_count / 2) * sleeper_spacing_m; }
 };
 
 enum class ContactLaw {
@@ -85,9 +83,9 @@ enum class DefectKind {
 
 struct DefectModel {
   DefectKind kind = DefectKind::step;
-  double x_m = 0.0;          ///< where the defect starts [m]
-  double height_m = 1.0e-3;  ///< step height, bump height or dip depth [m]
-  double length_m = 5.0e-3;  ///< ramp, bump or dip length [m]
+  double x_m = 0.0;                      ///< where the defect starts [m]
+  double height_m = 1.0e-3;              ///< step height, bump height or dip depth [m]
+  double length_m = 5.0e-3;              ///< ramp, bump or dip length [m]
   std::vector<double> profile_x_m;       ///< measured profile abscissae (increasing) [m]
   std::vector<double> profile_height_m;  ///< measured heights (up positive) [m]
   /// Replace h(x) by the path of the lowest point of a wheel of radius R_w rolling on it.
@@ -96,15 +94,15 @@ struct DefectModel {
 
 /// Numerics of the time integration (SUNDIALS IDA, variable-order BDF).
 struct IntegrationOptions {
-  double duration_s = 0.6;                      ///< simulated time [s]
-  double output_step_s = 1.0e-4;                ///< sampling of the outputs [s]
-  double relative_tolerance = 1.0e-4;           ///< IDA rtol
-  double displacement_tolerance_m = 1.0e-8;     ///< IDA atol of displacements [m] (rad for θ)
-  double velocity_tolerance_m_per_s = 1.0e-5;   ///< IDA atol of velocities [m/s]
+  double duration_s = 0.6;                     ///< simulated time [s]
+  double output_step_s = 1.0e-4;               ///< sampling of the outputs [s]
+  double relative_tolerance = 1.0e-4;          ///< IDA rtol
+  double displacement_tolerance_m = 1.0e-8;    ///< IDA atol of displacements [m] (rad for θ)
+  double velocity_tolerance_m_per_s = 1.0e-5;  ///< IDA atol of velocities [m/s]
   /// Largest internal step [s]; <= 0: automatic, min(1 ms, d / (20 V)), and the shortest
   /// defect feature / (4 V) while a wheel crosses the defect (see StepLimits).
   double max_step_s = 0.0;
-  long max_steps = 2000000;                     ///< IDA step budget for the whole run (checked at each output)
+  long max_steps = 2000000;  ///< IDA step budget for the whole run (checked at each output)
   /// Highest BDF order. BDF1–2 are A-stable; orders 3–5 are not, and the undamped
   /// high-frequency rail modes then force tiny steps (docs/theory.md §5).
   int max_order = 2;

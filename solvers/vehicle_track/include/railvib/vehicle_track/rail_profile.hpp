@@ -25,8 +25,8 @@ class RailProfile {
 
  private:
   [[nodiscard]] double raw_height_m(double x_m) const;
-  [[nodiscard]] static double interpolate(const std::vector<double>& x,
-                                          const std::vector<double>& y, double at);
+  [[nodiscard]] static double interpolate(const std::vector<double>& x, const std::vector<double>& y,
+                                          double at);
 
   DefectModel defect_;
   double shortest_feature_m_;

@@ -21,9 +21,8 @@ struct ReceptanceSample {
 
 /// α(f) at f = fmin, fmin + df, …, <= fmax.
 [[nodiscard]] std::vector<ReceptanceSample> track_receptance(const TrackModel& track,
-                                                             ReceptancePosition position,
-                                                             double fmin_hz, double fmax_hz,
-                                                             double df_hz);
+                                                             ReceptancePosition position, double fmin_hz,
+                                                             double fmax_hz, double df_hz);
 
 /// Static track stiffness at the point: F / w under a static point load [N/m].
 [[nodiscard]] double static_track_stiffness_n_per_m(const TrackModel& track, ReceptancePosition position);

@@ -26,21 +26,21 @@ struct IntegrationSummary {
   long error_test_failures = 0;
   long convergence_failures = 0;
   double last_step_s = 0.0;
-  double max_step_s = 0.0;   ///< the largest internal step allowed outside the defect windows
+  double max_step_s = 0.0;         ///< the largest internal step allowed outside the defect windows
   double defect_max_step_s = 0.0;  ///< … and within them
   double wall_time_s = 0.0;
   [[nodiscard]] std::string brief_report() const;
 };
 
 /// Called at t = 0 and at every output time with displacements, velocities, accelerations.
-using OutputObserver = std::function<void(double t, const Eigen::VectorXd& q,
-                                          const Eigen::VectorXd& v, const Eigen::VectorXd& a)>;
+using OutputObserver = std::function<void(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
+                                          const Eigen::VectorXd& a)>;
 
 /// The largest internal step: small while a wheel crosses the defect (so that no step jumps
 /// over it), larger elsewhere.
 struct StepLimits {
-  double default_s = 1e-3;  ///< outside the defect windows [s]
-  double defect_s = 1e-3;   ///< inside them [s]
+  double default_s = 1e-3;                                  ///< outside the defect windows [s]
+  double defect_s = 1e-3;                                   ///< inside them [s]
   std::vector<std::pair<double, double>> defect_windows_s;  ///< [t_begin, t_end] per wheel
 
   /// The limit for an output interval [t0, t1].

@@ -14,21 +14,21 @@ namespace railvib::vehicle_track {
 
 /// Names of the vehicle DOFs in outputs, in VehicleDof order.
 inline constexpr std::array<const char*, 5> kVehicleBodyNames = {"carbody", "bogie", "bogie_pitch",
-                                                                  "front_wheel", "rear_wheel"};
+                                                                 "front_wheel", "rear_wheel"};
 
 struct TrackSummary {
   std::vector<double> vehicle_modes_hz;                     ///< wheels held by a rigid rail
   std::vector<double> vehicle_modes_on_contact_springs_hz;  ///< wheels on k_H springs
-  std::array<double, 2> defect_times_s{};       ///< {front, rear} wheel reaches defect.x_m
-  std::array<double, 2> static_wheel_load_n{};  ///< P_0 on the modelled rail {front, rear}
-  std::array<double, 2> contact_stiffness_n_per_m{};  ///< k_H of the linear law {front, rear}
+  std::array<double, 2> defect_times_s{};                   ///< {front, rear} wheel reaches defect.x_m
+  std::array<double, 2> static_wheel_load_n{};              ///< P_0 on the modelled rail {front, rear}
+  std::array<double, 2> contact_stiffness_n_per_m{};        ///< k_H of the linear law {front, rear}
   std::array<double, 2> peak_contact_force_n{};
   std::array<double, 2> min_contact_force_n{};
-  std::array<bool, 2> contact_lost{};           ///< F reached 0 (Hertz law) or below (linear)
+  std::array<bool, 2> contact_lost{};  ///< F reached 0 (Hertz law) or below (linear)
   std::vector<double> motor_acceleration_dominant_frequencies_hz;
-  double static_sleeper_force_sum_n = 0.0;      ///< Σ f_k at t = 0
-  double static_vehicle_load_n = 0.0;           ///< the whole bogie's weight (both rails)
-  double end_deflection_ratio = 0.0;            ///< rail end deflection / peak, worst of start and end
+  double static_sleeper_force_sum_n = 0.0;  ///< Σ f_k at t = 0
+  double static_vehicle_load_n = 0.0;       ///< the whole bogie's weight (both rails)
+  double end_deflection_ratio = 0.0;        ///< rail end deflection / peak, worst of start and end
   double peak_sleeper_force_n = 0.0;
   int peak_sleeper_index = 0;
 };
@@ -36,11 +36,11 @@ struct TrackSummary {
 struct TrackResult {
   std::vector<double> time_s;
   std::vector<double> sleeper_x_m;
-  std::vector<std::vector<double>> sleeper_force_n;  ///< [sleeper][sample], on the soil, downward
-  std::array<std::vector<double>, 5> displacement;   ///< [dof][sample] m (rad for pitch)
-  std::array<std::vector<double>, 5> velocity;       ///< [dof][sample] m/s (rad/s for pitch)
-  std::array<std::vector<double>, 5> acceleration;   ///< [dof][sample] m/s² (rad/s² for pitch)
-  std::array<std::vector<double>, 2> contact_force_n;   ///< [wheel][sample], compression positive
+  std::vector<std::vector<double>> sleeper_force_n;    ///< [sleeper][sample], on the soil, downward
+  std::array<std::vector<double>, 5> displacement;     ///< [dof][sample] m (rad for pitch)
+  std::array<std::vector<double>, 5> velocity;         ///< [dof][sample] m/s (rad/s for pitch)
+  std::array<std::vector<double>, 5> acceleration;     ///< [dof][sample] m/s² (rad/s² for pitch)
+  std::array<std::vector<double>, 2> contact_force_n;  ///< [wheel][sample], compression positive
   std::array<std::vector<double>, 2> rail_deflection_under_wheel_m;  ///< [wheel][sample], z up
   TrackSummary summary;
   IntegrationSummary integration;
@@ -58,9 +58,9 @@ struct TrackResult {
 struct RunInfo {
   std::string program_version;
   std::string git_revision;
-  std::string command;      ///< e.g. "railvib track"
-  std::string case_source;  ///< the case file, or the embedded case's name
-  double wall_time_s = 0.0; ///< of the whole command up to writing
+  std::string command;       ///< e.g. "railvib track"
+  std::string case_source;   ///< the case file, or the embedded case's name
+  double wall_time_s = 0.0;  ///< of the whole command up to writing
   int threads = 1;
 };
 

@@ -55,8 +55,7 @@ class TrackStructure {
 
   /// Force of every sleeper on the soil, positive downward [N]:
   /// f_k = −n_rails (k_b q_k + c_b q̇_k), with q the sleeper displacement (z up).
-  [[nodiscard]] Eigen::VectorXd sleeper_forces_n(const Eigen::VectorXd& q,
-                                                 const Eigen::VectorXd& v) const;
+  [[nodiscard]] Eigen::VectorXd sleeper_forces_n(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const;
 
  private:
   TrackModel model_;
