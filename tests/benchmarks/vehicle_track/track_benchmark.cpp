@@ -2,8 +2,8 @@
 //
 // BM_VehicleTrack_PaperCase     simulate_track on the Brussels T2000 case of Kouroussis et al.
 //                               (2009): 0.6 s simulated, 100 sleepers, N_n = 4 elements per span,
-//                               linear contact, 1 mm step. The requirement is < 1 s wall time
-//                               on one core.
+//                               linear contact, 1 mm step filtered by the wheel radius. The
+//                               requirement is < 1 s wall time on one core.
 // BM_VehicleTrack_SleeperCount  the same case with 50, 100, 200 and 400 sleepers, with a fitted
 //                               complexity in the sleeper count N; the 100-sleeper run is the
 //                               baseline for the ratios in docs/benchmarks.md.
