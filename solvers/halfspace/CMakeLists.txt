@@ -1,0 +1,3 @@
+railvib_add_library(halfspace
+  SOURCES src/lamb_closed_form.cpp
+  PUBLIC_LIBS railvib::common)
