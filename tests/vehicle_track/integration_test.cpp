@@ -143,6 +143,13 @@ TEST(PaperCase, AxlesReachTheStepAWheelbaseApartAndTheMotorWheelHitsHarder) {
   EXPECT_TRUE(is_close(s.defect_times_s[1], 0.307, 0.0, 1e-3));
   // The front wheel carries the motor: heavier unsprung mass, larger impact force.
   EXPECT_GT(s.peak_contact_force_n[0], s.peak_contact_force_n[1]);
+  // The impacts excite the bogie's pitch mode: its acceleration peaks at 26.5 Hz (to the 1.7 Hz
+  // resolution of a 0.6 s record, refined by zero padding: 1 Hz). The motor, fixed to the
+  // unsprung wheel, is dominated by the wheel-on-track resonance well above it.
+  ASSERT_FALSE(s.bogie_pitch_acceleration_dominant_frequencies_hz.empty());
+  EXPECT_TRUE(is_close(s.bogie_pitch_acceleration_dominant_frequencies_hz.front(), 26.5, 0.0, 1.0));
+  ASSERT_FALSE(s.motor_acceleration_dominant_frequencies_hz.empty());
+  EXPECT_GT(s.motor_acceleration_dominant_frequencies_hz.front(), 40.0);
   // Static balance at t = 0 and the vehicle modes in the summary.
   EXPECT_TRUE(is_close(s.static_sleeper_force_sum_n, s.static_vehicle_load_n, 1e-9, 0.0));
   EXPECT_TRUE(is_close(s.vehicle_modes_hz.front(), 1.7, 0.01, 0.0));

@@ -110,17 +110,19 @@ TrackResult simulate_track(const TrackCase& c) {
       }
     }
   }
-  // Dominant frequencies of the motor (front wheel) acceleration: Hann window, 8× zero padding.
-  const auto& motor = r.acceleration[kFrontWheel];
-  if (motor.size() > 8) {
+  // Dominant frequencies of the motor (front wheel) and bogie pitch accelerations: Hann window,
+  // zero padding to a power of two >= 8 N. Peaks closer than 25 % to a larger one are fringes of
+  // the same resonance (two impacts 0.2 s apart ripple the spectrum every 5 Hz).
+  const auto dominant = [&](const std::vector<double>& signal) {
+    if (signal.size() <= 8) return std::vector<double>{};
     std::size_t padded = 1;
-    while (padded < 8 * motor.size()) padded *= 2;
+    while (padded < 8 * signal.size()) padded *= 2;
     const Spectrum spectrum =
-        real_fourier_transform(hann_windowed(motor), c.integration.output_step_s, padded);
-    // Peaks closer than 25 % to a larger one are fringes of the same resonance (two impacts
-    // 0.2 s apart ripple the spectrum every 5 Hz).
-    s.motor_acceleration_dominant_frequencies_hz = dominant_frequencies_hz(spectrum, 0.5, 1000.0, 5, 0.25);
-  }
+        real_fourier_transform(hann_windowed(signal), c.integration.output_step_s, padded);
+    return dominant_frequencies_hz(spectrum, 0.5, 1000.0, 5, 0.25);
+  };
+  s.motor_acceleration_dominant_frequencies_hz = dominant(r.acceleration[kFrontWheel]);
+  s.bogie_pitch_acceleration_dominant_frequencies_hz = dominant(r.acceleration[kPitch]);
   return r;
 }
 
@@ -251,6 +253,8 @@ void write_track_outputs(const TrackResult& r, const TrackCase& c, const RunInfo
     j["min_contact_force_n"] = s.min_contact_force_n;
     j["contact_lost"] = s.contact_lost;
     j["motor_acceleration_dominant_frequencies_hz"] = s.motor_acceleration_dominant_frequencies_hz;
+    j["bogie_pitch_acceleration_dominant_frequencies_hz"] =
+        s.bogie_pitch_acceleration_dominant_frequencies_hz;
     j["motor_acceleration_frequency_resolution_hz"] = 1.0 / c.integration.duration_s;
     j["static_sleeper_force_sum_n"] = s.static_sleeper_force_sum_n;
     j["static_vehicle_load_n"] = s.static_vehicle_load_n;

@@ -25,7 +25,8 @@ struct TrackSummary {
   std::array<double, 2> peak_contact_force_n{};
   std::array<double, 2> min_contact_force_n{};
   std::array<bool, 2> contact_lost{};  ///< F reached 0 (Hertz law) or below (linear)
-  std::vector<double> motor_acceleration_dominant_frequencies_hz;
+  std::vector<double> motor_acceleration_dominant_frequencies_hz;  ///< the front (motor) wheel
+  std::vector<double> bogie_pitch_acceleration_dominant_frequencies_hz;
   double static_sleeper_force_sum_n = 0.0;  ///< Σ f_k at t = 0
   double static_vehicle_load_n = 0.0;       ///< the whole bogie's weight (both rails)
   double end_deflection_ratio = 0.0;        ///< rail end deflection / peak, worst of start and end
