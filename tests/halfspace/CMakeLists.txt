@@ -1,4 +1,4 @@
 railvib_add_test(halfspace_unit_tests
-  SOURCES lamb_closed_form_test.cpp
+  SOURCES lamb_closed_form_test.cpp stiffness_matrices_test.cpp
   LIBS railvib::halfspace
   LABELS unit)

@@ -1,0 +1,44 @@
+// Exact dynamic stiffness matrices of horizontal soil layers in the frequency–wavenumber domain
+// (P–SV motion; Kausel & Roësset 1981, Bull. Seismol. Soc. Am. 71:1743–1761), built from the
+// four partial waves of each layer with exponentials referred to the face they leave, so that
+// no growing exponential appears (stable for any thickness and wavenumber).
+//
+// Conventions: harmonic time e^{+iωt}, horizontal dependence e^{−ikx}, depth z positive DOWN
+// inside the soil. DOFs per interface (u_x, u_z), u_z positive down; forces are those the
+// exterior applies to the soil at the interface. Hysteretic damping: μ* = μ(1 + 2iβ),
+// λ* = λ(1 + 2iβ). Vertical numbers ν_P,S = √(k² − k_P,S²) with Re ≥ 0 (radiation condition).
+// The vertical surface response of the layered halfspace to a vertical point load P is
+//   u_z(r) = P/(2π) ∫₀^∞ G_zz(k, ω) J₀(kr) k dk,
+// with G_zz the top entry of the inverse of the assembled stiffness (docs/theory.md).
+//
+// Known limit (to be removed before the wavenumber integration is built on it): in a layer the
+// P and SV partial waves become parallel as ω/(k c_S) → 0, and the rows of the top and bottom
+// faces as k h → 0, so the layer matrix loses accuracy in the quasi-static tail (relative error
+// ~3e-5 at ω/(k c_S) = 1e-3, useless at 1e-4). The halfspace matrix and the dynamic range are
+// exact to rounding (tests/halfspace/stiffness_matrices_test.cpp).
+#pragma once
+
+#include <Eigen/Dense>
+#include <complex>
+#include <vector>
+
+#include "railvib/common/shared_blocks.hpp"
+
+namespace railvib::halfspace {
+
+/// Stiffness [N/m³ per unit area] of an underlying halfspace at its top: 2×2 (u_x, u_z).
+[[nodiscard]] Eigen::Matrix2cd halfspace_stiffness(const SoilLayer& soil, double wavenumber_rad_per_m,
+                                                   double angular_frequency_rad_per_s);
+
+/// Stiffness of a layer of thickness h between its top and bottom: 4×4 (u_x, u_z top, bottom).
+[[nodiscard]] Eigen::Matrix4cd layer_stiffness(const SoilLayer& soil, double thickness_m,
+                                               double wavenumber_rad_per_m,
+                                               double angular_frequency_rad_per_s);
+
+/// G_zz(k, ω): vertical surface displacement per unit vertical surface traction in the
+/// wavenumber domain [m³/N] for the layers of `profile` (the last one is the halfspace).
+[[nodiscard]] std::complex<double> surface_vertical_flexibility(const std::vector<SoilLayer>& profile,
+                                                                double wavenumber_rad_per_m,
+                                                                double angular_frequency_rad_per_s);
+
+}  // namespace railvib::halfspace
