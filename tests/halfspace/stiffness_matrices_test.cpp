@@ -42,7 +42,7 @@ TEST(HalfspaceStiffness, StaticLimitIsBoussinesqsKernel) {
       EXPECT_LT(std::abs(g.imag()), 1e-5 * std::abs(g.real()));
     }
   }
-  // Control: the full-space value (3 − 4ν)/(8π μ (1 − ν)) shape, or any other factor, fails.
+  // Control: the kernel of another solid (ν = 0.25 instead of 0.3) is 7 % off and must fail.
   const double k = 1.0;
   const auto g = surface_vertical_flexibility({kPaperSoil}, k, quasi_static_omega(kPaperSoil, k));
   EXPECT_FALSE(is_close(g.real() * kPaperSoil.shear_modulus_pa() * k, 1.0 - 0.25, 1e-2, 0.0));
@@ -103,22 +103,37 @@ TEST(LayerStiffness, ShortWavesSeeOnlyTheTopLayer) {
   EXPECT_FALSE(is_close(reverse.real() * stiff.shear_modulus_pa() * k, 0.7, 0.5, 0.0));
 }
 
-TEST(LayerStiffness, KnownLimitQuasiStaticLayersLoseAccuracy) {
-  // The partial-wave basis degenerates as ω / (k c_S) → 0 (P and SV columns become parallel):
-  // this records the present limit so that the fix (docs/theory.md, "Known limits") is seen to
-  // work when it comes. At 1e-2 the layer identity holds to 1e-6; at 1e-4 it does not.
+TEST(LayerStiffness, StaticAndQuasiStaticLayersAreExact) {
+  // The divided-difference basis keeps P and SV independent down to ω = 0: the layer identity
+  // holds to 1e-10 at ω = 0 and at ω/(k c_S) = 1e-6, and the static halfspace kernel to 1e-12.
   const SoilLayer half = soil(120e6, 0.3, 1600, 0.0);
   SoilLayer same = half;
   same.thickness_m = 2.5;
-  const double k = 8.0;
-  auto mismatch = [&](double ratio) {
-    const double omega = ratio * k * half.shear_wave_speed_m_per_s();
-    const auto a = surface_vertical_flexibility({same, half}, k, omega),
-               b = surface_vertical_flexibility({half}, k, omega);
-    return std::abs(a - b) / std::abs(b);
+  for (double k : {1e-3, 0.1, 8.0, 200.0}) {
+    for (double ratio : {0.0, 1e-6}) {
+      const double omega = ratio * k * half.shear_wave_speed_m_per_s();
+      const auto a = surface_vertical_flexibility({same, half}, k, omega);
+      const auto b = surface_vertical_flexibility({half}, k, omega);
+      EXPECT_LT(std::abs(a - b), 1e-10 * std::abs(b)) << "k " << k << " ratio " << ratio;
+    }
+    const auto g = surface_vertical_flexibility({half}, k, 0.0);
+    EXPECT_TRUE(is_close(g.real() * half.shear_modulus_pa() * k, 0.7, 1e-12, 0.0)) << "k " << k;
+  }
+}
+
+TEST(LayerStiffness, LongWavesSeeTheHalfspaceWithAFirstOrderLayerCorrection) {
+  // Static, stiff layer on a soft halfspace: as k h → 0, G_zz μ₂ k → 1 − ν₂ = 0.7 with an error
+  // proportional to k h (the layer is a thin stiff plate): one decade of k h, one decade of
+  // error (observed order 1 ± 0.1).
+  const SoilLayer stiff = soil(704e6, 0.3, 2000, 0.0, 2.5), soft = soil(120e6, 0.3, 1600, 0.0);
+  auto deviation = [&](double kh) {
+    const double k = kh / 2.5;
+    return std::abs(surface_vertical_flexibility({stiff, soft}, k, 0.0).real() * soft.shear_modulus_pa() * k -
+                    0.7);
   };
-  EXPECT_LT(mismatch(1e-2), 1e-6);
-  EXPECT_GT(mismatch(1e-4), 1e-3);
+  const double order = std::log10(deviation(1e-3) / deviation(1e-4));
+  EXPECT_NEAR(order, 1.0, 0.1) << deviation(1e-3) << " " << deviation(1e-4);
+  EXPECT_LT(deviation(1e-4), 1e-3);
 }
 
 }  // namespace

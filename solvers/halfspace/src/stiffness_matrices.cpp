@@ -12,9 +12,9 @@ const Complex kI(0.0, 1.0);
 
 /// The medium at one frequency: complex moduli and the vertical wavenumbers ν_P, ν_S.
 struct Medium {
-  Complex mu, p_modulus;  // μ*, λ* + 2μ*
-  Complex nu_p, nu_s;     // √(k² − k_P²), √(k² − k_S²), Re >= 0
-  double k = 0.0, rho_omega2 = 0.0;
+  Complex mu, p_modulus;             // μ*, λ* + 2μ*
+  Complex nu_p, nu_s;                // √(k² − k_P²), √(k² − k_S²), Re >= 0
+  double k = 0.0, rho_omega2 = 0.0;  // k, ρω²
 };
 
 Medium medium(const SoilLayer& s, double k, double omega) {
@@ -36,50 +36,100 @@ Medium medium(const SoilLayer& s, double k, double omega) {
   return m;
 }
 
-/// Displacement (u_x, u_z) and traction (σ_xz, σ_zz) of a partial wave of unit amplitude with
-/// depth dependence e^{qz}, at the depth where the exponential equals `e`:
-///   P:  φ = e^{qz}: u = (−ik, q) φ,  σ = (−2iμkq, 2μk² − ρω²) φ
-///   SV: ψ = e^{qz}: u = (q, ik) ψ,   σ = (μ(q² + k²), 2iμkq) ψ
+/// Displacement (u_x, u_z) and traction (σ_xz, σ_zz) of one basis wave at one depth.
 struct Wave {
   Eigen::Vector2cd displacement, traction;
 };
 
-Wave p_wave(const Medium& m, Complex q, Complex e) {
-  return {Eigen::Vector2cd(-kI * m.k * e, q * e),
-          Eigen::Vector2cd(-2.0 * kI * m.mu * m.k * q * e, (2.0 * m.mu * m.k * m.k - m.rho_omega2) * e)};
+/// e^w − 1 without cancellation for small |w|.
+Complex expm1(Complex w) {
+  const double half_sine = std::sin(0.5 * w.imag());
+  return {std::expm1(w.real()) * std::cos(w.imag()) - 2.0 * half_sine * half_sine,
+          std::exp(w.real()) * std::sin(w.imag())};
 }
 
-Wave sv_wave(const Medium& m, Complex q, Complex e) {
-  return {Eigen::Vector2cd(q * e, kI * m.k * e),
-          Eigen::Vector2cd(m.mu * (q * q + m.k * m.k) * e, 2.0 * kI * m.mu * m.k * q * e)};
-}
+/// The P and SV partial waves of a layer and their divided differences.
+///   P (φ = e^{qz}):  u = (−ik, q) φ,   σ = (−2iμkq, μ(k² + ν_S²)) φ   (2μk² − ρω² = μ(k² + ν_S²))
+///   SV (ψ = e^{qz}): u = (q, ik) ψ,    σ = (μ(q² + k²), 2iμkq) ψ
+/// As ω/(k c_S) → 0, ν_P, ν_S → k and SV → ∓i P: the two columns become parallel. The basis
+/// therefore uses P and C = (SV ± iP)/Δ, Δ = ν_P − ν_S = (k_S² − k_P²)/(ν_P + ν_S), written with
+/// the differences k − ν = k_ν²/(k + ν) and e^{−ν_P z} − e^{−ν_S z} = e^{−ν_S z} expm1(−Δz) in
+/// closed form, so that nothing cancels (docs/theory.md). T D⁻¹ is the same in any basis.
+class LayerWaves {
+ public:
+  LayerWaves(const Medium& m) : m_(m) {
+    const Complex a = m.nu_p, b = m.nu_s;
+    // k_P² / k_S² = μ / (λ + 2μ): the ratios below stay finite at ω = 0.
+    const Complex shear_to_p = m.mu / m.p_modulus;
+    delta_ = (m.rho_omega2 / m.mu) * (1.0 - shear_to_p) / (a + b);
+    rb_ = (a + b) / ((m.k + b) * (1.0 - shear_to_p));               // (k − ν_S) / Δ
+    ra_ = (a + b) / ((m.k + a) * (1.0 - shear_to_p)) * shear_to_p;  // (k − ν_P) / Δ
+  }
+
+  /// expm1(Δ s) / Δ, → s as Δ → 0.
+  [[nodiscard]] Complex divided_exp(double s) const {
+    return std::abs(delta_ * s) == 0.0 ? Complex(s) : expm1(delta_ * s) / delta_;
+  }
+
+  /// Down-going P, e^{−ν_P z}, at depth z.
+  [[nodiscard]] Wave p_down(double z) const {
+    const Complex ep = std::exp(-m_.nu_p * z), k = m_.k, a = m_.nu_p, b = m_.nu_s, mu = m_.mu;
+    return {Eigen::Vector2cd(-kI * k * ep, -a * ep),
+            Eigen::Vector2cd(2.0 * kI * mu * k * a * ep, mu * (k * k + b * b) * ep)};
+  }
+  /// Up-going P, e^{ν_P (z − h)}, at depth z.
+  [[nodiscard]] Wave p_up(double z, double h) const {
+    const Complex fp = std::exp(m_.nu_p * (z - h)), k = m_.k, a = m_.nu_p, b = m_.nu_s, mu = m_.mu;
+    return {Eigen::Vector2cd(-kI * k * fp, a * fp),
+            Eigen::Vector2cd(-2.0 * kI * mu * k * a * fp, mu * (k * k + b * b) * fp)};
+  }
+  /// (SV_down + i P_down) / Δ at depth z.
+  [[nodiscard]] Wave c_down(double z) const {
+    const Complex k = m_.k, a = m_.nu_p, b = m_.nu_s, mu = m_.mu;
+    const Complex es = std::exp(-b * z), ep = std::exp(-a * z), g = divided_exp(-z);  // (Ep − Es) = Es Δ g
+    return {Eigen::Vector2cd(es * (k * g + rb_), kI * (-k * es * g + ra_ * ep)),
+            Eigen::Vector2cd(mu * (-(b * b + k * k) * es * g + ((k - a) * ra_ - (a + b)) * ep),
+                             kI * mu * ((k * k + b * b) * es * g + (k - b) * rb_ * es))};
+  }
+  /// (SV_up − i P_up) / Δ at depth z.
+  [[nodiscard]] Wave c_up(double z, double h) const {
+    const Complex k = m_.k, a = m_.nu_p, b = m_.nu_s, mu = m_.mu;
+    const Complex fs = std::exp(b * (z - h)), fp = std::exp(a * (z - h)),
+                  g = divided_exp(z - h);  // (Fp − Fs) = Fs Δ g
+    return {Eigen::Vector2cd(-fs * (k * g + rb_), kI * (-k * fs * g + ra_ * fp)),
+            Eigen::Vector2cd(mu * (-(b * b + k * k) * fs * g + ((k - a) * ra_ - (a + b)) * fp),
+                             kI * mu * (-(k * k + b * b) * fs * g - (k - b) * rb_ * fs))};
+  }
+
+ private:
+  const Medium& m_;
+  Complex delta_, rb_, ra_;
+};
 
 }  // namespace
 
 Eigen::Matrix2cd halfspace_stiffness(const SoilLayer& soil, double k, double omega) {
   const Medium m = medium(soil, k, omega);
-  // Down-going P and SV waves, evaluated at the top (z = 0).
-  const Wave p = p_wave(m, -m.nu_p, 1.0), s = sv_wave(m, -m.nu_s, 1.0);
+  const LayerWaves waves(m);
+  // The two down-going waves, evaluated at the top (z = 0).
+  const Wave p = waves.p_down(0.0), c = waves.c_down(0.0);
   Eigen::Matrix2cd d, t;
-  d << p.displacement, s.displacement;
-  t << -p.traction, -s.traction;  // force on the soil at its top face (outward normal −z)
+  d << p.displacement, c.displacement;
+  t << -p.traction, -c.traction;  // force on the soil at its top face (outward normal −z)
   return t * d.inverse();
 }
 
 Eigen::Matrix4cd layer_stiffness(const SoilLayer& soil, double h, double k, double omega) {
   const Medium m = medium(soil, k, omega);
-  const Complex ep = std::exp(-m.nu_p * h), es = std::exp(-m.nu_s * h);
-  // Columns: down-going P (unit at the top), up-going P (unit at the bottom), the same for SV.
-  const Wave waves_top[4] = {p_wave(m, -m.nu_p, 1.0), p_wave(m, m.nu_p, ep), sv_wave(m, -m.nu_s, 1.0),
-                             sv_wave(m, m.nu_s, es)};
-  const Wave waves_bottom[4] = {p_wave(m, -m.nu_p, ep), p_wave(m, m.nu_p, 1.0), sv_wave(m, -m.nu_s, es),
-                                sv_wave(m, m.nu_s, 1.0)};
+  const LayerWaves waves(m);
+  const Wave top[4] = {waves.p_down(0.0), waves.p_up(0.0, h), waves.c_down(0.0), waves.c_up(0.0, h)};
+  const Wave bottom[4] = {waves.p_down(h), waves.p_up(h, h), waves.c_down(h), waves.c_up(h, h)};
   Eigen::Matrix4cd d, t;
   for (int j = 0; j < 4; ++j) {
-    d.block<2, 1>(0, j) = waves_top[j].displacement;
-    d.block<2, 1>(2, j) = waves_bottom[j].displacement;
-    t.block<2, 1>(0, j) = -waves_top[j].traction;    // top face, outward normal −z
-    t.block<2, 1>(2, j) = waves_bottom[j].traction;  // bottom face, outward normal +z
+    d.block<2, 1>(0, j) = top[j].displacement;
+    d.block<2, 1>(2, j) = bottom[j].displacement;
+    t.block<2, 1>(0, j) = -top[j].traction;    // top face, outward normal −z
+    t.block<2, 1>(2, j) = bottom[j].traction;  // bottom face, outward normal +z
   }
   return t * d.inverse();
 }

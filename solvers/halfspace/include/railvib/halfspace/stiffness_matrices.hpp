@@ -11,11 +11,9 @@
 //   u_z(r) = P/(2π) ∫₀^∞ G_zz(k, ω) J₀(kr) k dk,
 // with G_zz the top entry of the inverse of the assembled stiffness (docs/theory.md).
 //
-// Known limit (to be removed before the wavenumber integration is built on it): in a layer the
-// P and SV partial waves become parallel as ω/(k c_S) → 0, and the rows of the top and bottom
-// faces as k h → 0, so the layer matrix loses accuracy in the quasi-static tail (relative error
-// ~3e-5 at ω/(k c_S) = 1e-3, useless at 1e-4). The halfspace matrix and the dynamic range are
-// exact to rounding (tests/halfspace/stiffness_matrices_test.cpp).
+// As ω/(k c_S) → 0 the P and SV waves of a layer become parallel; each SV column is therefore
+// replaced by its divided difference from the matching P column, with every small difference
+// in closed form, so that the matrices stay exact down to the static case ω = 0.
 #pragma once
 
 #include <Eigen/Dense>
