@@ -29,12 +29,16 @@ double end_ratio(const CoupledSystem& system, const Eigen::VectorXd& q) {
   return peak > 0.0 ? ends / peak : 0.0;
 }
 
+/// The worst end ratio with the vehicle at its first and last positions.
+double end_deflection_ratio(const CoupledSystem& system, double duration_s) {
+  return std::max(end_ratio(system, system.static_equilibrium(0.0)),
+                  end_ratio(system, system.static_equilibrium(duration_s)));
+}
+
 }  // namespace
 
 double end_deflection_ratio(const TrackCase& c) {
-  const CoupledSystem system(c);
-  return std::max(end_ratio(system, system.static_equilibrium(0.0)),
-                  end_ratio(system, system.static_equilibrium(c.integration.duration_s)));
+  return end_deflection_ratio(CoupledSystem(c), c.integration.duration_s);
 }
 
 TrackResult simulate_track(const TrackCase& c) {
@@ -44,7 +48,7 @@ TrackResult simulate_track(const TrackCase& c) {
   const TrackStructure& track = system.track();
   const int sleepers = c.track.sleeper_count;
 
-  s.end_deflection_ratio = end_deflection_ratio(c);
+  s.end_deflection_ratio = end_deflection_ratio(system, c.integration.duration_s);
   constexpr double kEndRatioLimit = 1e-2;
   if (s.end_deflection_ratio > kEndRatioLimit) {
     throw InvalidInput(
