@@ -5,3 +5,13 @@ railvib_add_test(cli_tests
   LABELS unit)
 target_compile_definitions(cli_tests PRIVATE RAILVIB_EXE="$<TARGET_FILE:railvib>")
 add_dependencies(cli_tests railvib)
+
+# The tram pipeline (track, halfspace, FE soil) run as a user runs it, the two soil methods
+# compared.
+railvib_add_test(tram_pipeline_tests
+  SOURCES tram_pipeline_test.cpp
+  LIBS railvib::common GTest::gmock
+  LABELS accuracy
+  TIMEOUT 600)
+target_compile_definitions(tram_pipeline_tests PRIVATE RAILVIB_EXE="$<TARGET_FILE:railvib>")
+add_dependencies(tram_pipeline_tests railvib)

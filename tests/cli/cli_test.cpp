@@ -11,11 +11,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
 #include "railvib/common/csv.hpp"
 #include "railvib_test.hpp"
 
@@ -23,84 +25,12 @@ namespace railvib {
 namespace {
 
 namespace fs = std::filesystem;
+using namespace cli_test;  // NOLINT(google-build-using-namespace): the test helpers
 using ::testing::AllOf;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using ::testing::StartsWith;
-
-/// Exit codes of railvib (apps/railvib/src/main.cpp).
-constexpr int kSuccess = 0;
-constexpr int kBadInput = 2;
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-/// The CSV outputs carry 10 significant digits: 5e-10 relative.
-constexpr double kTenDigitTolerance = 5e-10;
-
-/// The names of the entries of `dir`, sorted.
-std::vector<std::string> entries(const fs::path& dir) {
-  std::vector<std::string> names;
-  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  return names;
-}
-
-/// `path` in single quotes for the shell (test paths contain no quote).
-std::string quoted(const fs::path& path) {
-  // Appended piecewise: "'" + std::string trips GCC 12's false -Wrestrict (PR 105329).
-  std::string text(1, '\'');
-  text.append(path.string()).push_back('\'');
-  return text;
-}
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;  ///< stdout
-  std::string err;  ///< stderr
-};
-
-/// Runs `railvib <arguments>` through the shell, capturing stdout and stderr in `dir`.
-RunResult run(const std::string& arguments, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt";
-  const fs::path err = dir / "stderr.txt";
-  const std::string command =
-      quoted(RAILVIB_EXE) + " " + arguments + " > " + quoted(out) + " 2> " + quoted(err);
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
-
-/// `text` with the line that sets `key` replaced by "key = value"; a failed test when no line
-/// starts with "key ".
-std::string with_key(std::string text, const std::string& key, const std::string& value) {
-  std::size_t at = text.find('\n' + key + " ");
-  if (at == std::string::npos) {
-    ADD_FAILURE() << "no line sets " << key;
-    return text;
-  }
-  ++at;
-  const std::size_t end = text.find('\n', at);
-  return text.replace(at, end - at, key + " = " + value);
-}
-
-/// The shipped case.
-std::string shipped_case() { return read_text(test::default_case_path()); }
 
 /// The shipped case cut to 0.05 s with the front axle starting 0.2 m before the 1 mm step at
 /// x = 0, so that it crosses the step at 0.024 s: a run of a fraction of a second.
@@ -497,8 +427,8 @@ TEST(Cli, SoilRunsTheFeModelOnTrackLoadsAndChecksItsBox) {
   // key to change.
   const fs::path dir = test::temporary_folder("cli_soil");
   const std::string fe_block =
-      "\n[soil_fe]\nfmax_hz = 20.0\nelements_per_wavelength = 4.0\nhalf_length_m = 10.0\nhalf_width_m = "
-      "10.0\n"
+      "\n[soil_fe]\ngeometry = \"box\"\nfmax_hz = 20.0\nelements_per_wavelength = 4.0\nhalf_length_m = "
+      "10.0\nhalf_width_m = 10.0\n"
       "depth_m = 6.0\n";
   write_text(dir / "case.toml", shipped_case() + fe_block);
   fs::create_directories(dir / "track");
@@ -587,6 +517,91 @@ TEST(Cli, SoilRunsTheFeModelOnTrackLoadsAndChecksItsBox) {
   EXPECT_THAT(outside.err, AllOf(HasSubstr("R8"), HasSubstr("half_width_m")));
   EXPECT_TRUE(read_text(dir / "run" / "summary.json") == summary)
       << "a failed run must not touch earlier results";
+}
+
+TEST(Cli, SoilRunsValidationLoadsOnTheHalfSphereAndOnAGmshMesh) {
+  // `railvib soil CASE --time`: the [halfspace] circle at the origin with a Hann pulse from rest,
+  // on a coarse half-sphere (20 Hz, 4 elements per wavelength, R = 22 m), with a buried receiver
+  // and volume snapshots. The surface receiver at 2 m moves before the one at 8 m (the pulse
+  // travels outwards), and the buried one moves too. Then geometry = "file" on the Gmsh test
+  // mesh. Neither --loads nor --time, or a receiver outside the file's mesh: bad input.
+  const fs::path dir = test::temporary_folder("cli_soil_time");
+  std::string pulse = "time_s,force_n\n";
+  for (int i = 0; i <= 200; ++i) {
+    const double t = i * 1e-3;
+    pulse += fmt::format("{:.6f},{:.10g}\n", t,
+                         t < 0.03 ? 1e4 * std::pow(std::sin(std::numbers::pi * t / 0.03), 2) : 0.0);
+  }
+  write_text(dir / "pulse.csv", pulse);
+  const std::string buried = "\n[[receivers]]\nname = \"D3\"\nx_m = 0.0\ny_m = 2.0\nz_m = -3.0\n";
+  const std::string fe_block =
+      "\n[soil_fe]\nfmax_hz = 20.0\nelements_per_wavelength = 4.0\nradius_m = 22.0\nsnapshot_interval_s = "
+      "0.1\nvolume_snapshots = true\n";
+  write_text(
+      dir / "case.toml",
+      with_key(shipped_case(), "load_radius_m", "0.5\nforce_history = \"pulse.csv\"") + buried + fe_block);
+  const RunResult r =
+      run("-q soil " + quoted(dir / "case.toml") + " --time --out " + quoted(dir / "run"), dir);
+  ASSERT_EQ(r.exit_code, kSuccess) << r.err;
+  EXPECT_THAT(
+      entries(dir / "run"),
+      ElementsAre("receivers.csv", "receivers_acceleration.csv", "receivers_displacement.csv", "summary.json",
+                  "surface.pvd", "surface_00000.vtu", "surface_00001.vtu", "surface_00002.vtu", "volume.pvd",
+                  "volume_00000.vtu", "volume_00001.vtu", "volume_00002.vtu"));
+  EXPECT_THAT(read_text(dir / "run" / "summary.json"), HasSubstr("\"geometry\": \"hemisphere\""));
+  EXPECT_THAT(read_text(dir / "run" / "volume_00001.vtu"),
+              AllOf(HasSubstr("UnstructuredGrid"), HasSubstr("Name=\"displacement_m\"")));
+  std::istringstream csv(read_text(dir / "run" / "receivers.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "time_s,R2_vx_m_per_s,R2_vy_m_per_s,R2_vz_m_per_s,R8_vx_m_per_s,R8_vy_m_per_s,R8_vz_m_per_s,"
+            "D3_vx_m_per_s,D3_vy_m_per_s,D3_vz_m_per_s");
+  // First time each receiver reaches 10 % of its own peak |v_z|.
+  std::vector<std::vector<double>> vz(3);
+  std::vector<double> times;
+  while (std::getline(csv, line)) {
+    const auto cells = split_csv(line);
+    times.push_back(std::stod(cells[0]));
+    for (std::size_t j = 0; j < 3; ++j) vz[j].push_back(std::stod(cells[3 + 3 * j]));
+  }
+  auto arrival = [&](const std::vector<double>& v) {
+    double peak = 0.0;
+    for (double x : v) peak = std::max(peak, std::abs(x));
+    EXPECT_GT(peak, 0.0);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (std::abs(v[i]) >= 0.1 * peak) return times[i];
+    return std::numeric_limits<double>::infinity();
+  };
+  EXPECT_LT(arrival(vz[0]), arrival(vz[1]));
+  EXPECT_LT(arrival(vz[2]), 0.2);
+
+  // A Gmsh mesh of the user's: the 2 × 1 × 2 m test block of 1 m over the halfspace.
+  fs::copy_file(test::source_dir() / "tests" / "soil" / "data" / "two_layer_box.msh", dir / "block.msh");
+  const std::string file_case = with_key(with_key(shipped_case(), "thickness_m", "1.0"), "load_radius_m",
+                                         "0.2\nforce_history = \"pulse.csv\"");
+  const std::string file_receiver = "\n[[receivers]]\nname = \"B\"\nx_m = 0.5\ny_m = 0.25\nz_m = -0.5\n";
+  const std::string file_block =
+      "\n[soil_fe]\ngeometry = \"file\"\nmesh_file = \"block.msh\"\nsymmetric_y = false\nfmax_hz = 20.0\n";
+  // The shipped receivers at 2 and 8 m lie outside the block.
+  write_text(dir / "outside.toml", file_case + file_receiver + file_block);
+  const RunResult outside =
+      run("soil " + quoted(dir / "outside.toml") + " --time --out " + quoted(dir / "file"), dir);
+  EXPECT_EQ(outside.exit_code, kBadInput);
+  EXPECT_THAT(outside.err, AllOf(HasSubstr("R2"), HasSubstr("outside the FE mesh")));
+  std::string only_block = file_case;
+  only_block = only_block.substr(0, only_block.find("[[receivers]]")) +
+               only_block.substr(only_block.find("[halfspace]"));
+  write_text(dir / "file.toml", only_block + file_receiver + file_block);
+  const RunResult file =
+      run("-q soil " + quoted(dir / "file.toml") + " --time --out " + quoted(dir / "file"), dir);
+  ASSERT_EQ(file.exit_code, kSuccess) << file.err;
+  EXPECT_THAT(read_text(dir / "file" / "summary.json"),
+              AllOf(HasSubstr("\"geometry\": \"file\""), HasSubstr("\"elements\": 4")));
+
+  const RunResult neither = run("soil " + quoted(dir / "case.toml") + " --out " + quoted(dir / "x"), dir);
+  EXPECT_EQ(neither.exit_code, kBadInput);
+  EXPECT_THAT(neither.err, AllOf(HasSubstr("--loads"), HasSubstr("--time")));
 }
 
 }  // namespace

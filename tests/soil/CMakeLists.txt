@@ -1,5 +1,6 @@
 railvib_add_test(soil_unit_tests
-  SOURCES hex8_test.cpp mesh_test.cpp elastic_operator_test.cpp explicit_dynamics_test.cpp
+  SOURCES hex8_test.cpp mesh_test.cpp hemisphere_mesh_test.cpp elastic_operator_test.cpp explicit_dynamics_test.cpp
+    gmsh_import_test.cpp volume_locator_test.cpp
   LIBS railvib::soil railvib::test_support OpenMP::OpenMP_CXX
   LABELS unit)
 railvib_add_test(soil_accuracy_tests

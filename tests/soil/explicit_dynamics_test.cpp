@@ -1,10 +1,14 @@
 // Explicit central differences: exact discrete energy conservation without a boundary, energy
 // balance with the Lysmer dashpots (energy leaves), the stability limit from the power
 // iteration (stable just below, reported as a NumericalError just above).
+#include <omp.h>
+
 #include <cmath>
 
 #include "railvib/common/errors.hpp"
 #include "railvib/soil/explicit_dynamics.hpp"
+#include "railvib/soil/hemisphere_mesh.hpp"
+#include "railvib/soil/infinite_elements.hpp"
 #include "railvib_test.hpp"
 #include "soil_fixture.hpp"
 
@@ -111,6 +115,42 @@ TEST(CentralDifference, StableBelowThePowerIterationLimitAndReportedAbove) {
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos) << e.what();
   }
+}
+
+TEST(CentralDifference, ResultsDoNotDependOnTheThreadCount) {
+  // The element colouring makes every nodal sum run in the same order whatever the thread
+  // count, and the nodal updates are elementwise: 1 and 2 threads give the same bits, on a
+  // graded two-layer half-sphere (many distinct shapes) with Rayleigh damping, dashpots,
+  // symmetry rollers and the implicit infinite elements, 60 steps of a pulse.
+  const auto profile = test::paper_layered();
+  HemisphereMeshSpec spec;
+  spec.radius_m = 8.0;
+  spec.element_size_m = 0.5;
+  spec.loaded_half_size_m = 1.0;
+  spec.grading_ratio = 1.2;
+  spec.symmetric_y = true;
+  const Mesh mesh = hemisphere_mesh(spec, profile);
+  const auto layers = elasticities(profile);
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    const ElasticOperator k(mesh, layers);
+    const double dt = 0.9 * critical_time_step_s(k, 50);
+    CentralDifference solver(k, lysmer_dashpots(mesh, profile), dt);
+    solver.set_fixed_dofs(symmetry_constraints(mesh));
+    solver.set_rayleigh_damping(k.layer_weighted_mass({5.0, 5.0}), {1e-4, 1e-4});
+    solver.set_implicit_boundary_stiffness(mesh,
+                                           infinite_element_stiffness(mesh, layers, Eigen::Vector3d::Zero()));
+    const std::int32_t node = nearest_node(mesh, Eigen::Vector3d::Zero());
+    for (int n = 0; n < 60; ++n) solver.step(pulse(k.dofs(), node, solver.time_s(), 20 * dt, 1e4));
+    return std::pair(solver.displacement(), dt);
+  };
+  const int previous = omp_get_max_threads();
+  const auto [one, dt_one] = run(1);
+  const auto [two, dt_two] = run(2);
+  omp_set_num_threads(previous);
+  EXPECT_EQ(dt_one, dt_two);
+  EXPECT_GT(one.norm(), 0.0);
+  EXPECT_EQ((one - two).cwiseAbs().maxCoeff(), 0.0);
 }
 
 }  // namespace

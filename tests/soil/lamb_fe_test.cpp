@@ -10,6 +10,8 @@
 
 #include "railvib/halfspace/site_response.hpp"
 #include "railvib/soil/explicit_dynamics.hpp"
+#include "railvib/soil/hemisphere_mesh.hpp"
+#include "railvib/soil/infinite_elements.hpp"
 #include "railvib/soil/surface.hpp"
 #include "railvib_test.hpp"
 #include "soil_fixture.hpp"
@@ -55,11 +57,11 @@ struct LambRun {
   long steps = 0;
 };
 
-LambRun run_lamb(const std::vector<SoilLayer>& profile, const BoxMeshSpec& spec,
+LambRun run_lamb(const std::vector<SoilLayer>& profile, const Mesh& mesh,
                  const std::vector<double>& distances, double duration, double t_end, bool absorbing = true,
-                 bool with_reference = true, double rayleigh_f1_hz = 0.0, double rayleigh_f2_hz = 0.0) {
+                 bool with_reference = true, double rayleigh_f1_hz = 0.0, double rayleigh_f2_hz = 0.0,
+                 bool infinite_elements = false) {
   LambRun run;
-  const Mesh mesh = box_mesh(spec, profile);
   const auto started = std::chrono::steady_clock::now();
   const ElasticOperator k(mesh, elasticities(profile));
   // Rayleigh damping fitted to each layer's β on [f1, f2] (when f2 > 0).
@@ -77,6 +79,10 @@ LambRun run_lamb(const std::vector<SoilLayer>& profile, const BoxMeshSpec& spec,
   CentralDifference solver(k, absorbing ? lysmer_dashpots(mesh, profile) : Dashpots{}, run.dt);
   solver.set_fixed_dofs(symmetry_constraints(mesh));
   if (rayleigh_f2_hz > 0.0) solver.set_rayleigh_damping(k.layer_weighted_mass(a_layer), b_layer);
+  if (infinite_elements) {
+    solver.set_implicit_boundary_stiffness(
+        mesh, infinite_element_stiffness(mesh, elasticities(profile), Eigen::Vector3d::Zero()));
+  }
   const SurfaceLocator surface(mesh);
   Footprint disc;
   disc.shape = Footprint::Shape::disc;
@@ -128,6 +134,13 @@ LambRun run_lamb(const std::vector<SoilLayer>& profile, const BoxMeshSpec& spec,
   std::printf("FE: %zu elements, %zu nodes, dt %.3g s, %ld steps, %.1f s\n", run.elements, run.nodes, run.dt,
               run.steps, run.seconds);
   return run;
+}
+
+LambRun run_lamb(const std::vector<SoilLayer>& profile, const BoxMeshSpec& spec,
+                 const std::vector<double>& distances, double duration, double t_end, bool absorbing = true,
+                 bool with_reference = true, double rayleigh_f1_hz = 0.0, double rayleigh_f2_hz = 0.0) {
+  return run_lamb(profile, box_mesh(spec, profile), distances, duration, t_end, absorbing, with_reference,
+                  rayleigh_f1_hz, rayleigh_f2_hz);
 }
 
 TEST(SoilLamb, DiscPulseOnAHomogeneousHalfspaceMatchesTheHalfspaceReference) {
@@ -314,6 +327,78 @@ TEST(SoilLamb, RayleighDampingMatchedToBetaFollowsTheHystereticReference) {
       compare(undamped.times, undamped.fe[0], damped.reference[0], damped.reference_dt, t_end);
   std::printf("undamped FE against the damped reference: peak ratio %.4f\n", u.peak_ratio);
   EXPECT_GT(u.peak_ratio, 1.05);
+}
+
+TEST(SoilLamb, DiscPulseOnTheHalfSphereMatchesTheHalfspaceReference) {
+  // The paper's geometry: a quarter half-sphere of 14 m (box core 5.6 m, shell to the sphere)
+  // with the dashpots on its spherical border; the homogeneous case of the box test, same
+  // pulse, window and criteria.
+  const auto profile = test::homogeneous();
+  HemisphereMeshSpec spec;
+  spec.radius_m = 14.0;
+  spec.element_size_m = 0.25;
+  spec.loaded_half_size_m = 1e9;
+  spec.symmetric_x = spec.symmetric_y = true;
+  const Mesh mesh = hemisphere_mesh(spec, profile);
+  const std::vector<double> distances{2.0, 8.0};
+  const double t_end = 0.08;
+  const LambRun run = run_lamb(profile, mesh, distances, 0.03, t_end);
+  for (std::size_t j = 0; j < distances.size(); ++j) {
+    const Comparison c = compare(run.times, run.fe[j], run.reference[j], run.reference_dt, t_end);
+    std::printf("half-sphere, r = %.0f m: peak ratio %.4f, correlation %.4f\n", distances[j], c.peak_ratio,
+                c.correlation);
+    EXPECT_NEAR(c.peak_ratio, 1.0, 0.05) << "r = " << distances[j];
+    EXPECT_GE(c.correlation, 0.98) << "r = " << distances[j];
+  }
+  // With the infinite elements on the border (implicit): the same wave field (the far field's
+  // static stiffness does not disturb the transient) at the same time step.
+  const LambRun with_ie = run_lamb(profile, mesh, distances, 0.03, t_end, true, true, 0.0, 0.0, true);
+  for (std::size_t j = 0; j < distances.size(); ++j) {
+    const Comparison c =
+        compare(with_ie.times, with_ie.fe[j], with_ie.reference[j], with_ie.reference_dt, t_end);
+    std::printf("half-sphere with infinite elements, r = %.0f m: peak ratio %.4f, correlation %.4f\n",
+                distances[j], c.peak_ratio, c.correlation);
+    EXPECT_NEAR(c.peak_ratio, 1.0, 0.05) << "r = " << distances[j];
+    EXPECT_GE(c.correlation, 0.98) << "r = " << distances[j];
+  }
+  EXPECT_EQ(with_ie.dt, run.dt);
+}
+
+TEST(SoilBoundary, TimeDomainResultsHoldOnDomainsWellBelowThreeRayleighWavelengths) {
+  // Frequency-domain models of the soil are usually sized to about 3 Rayleigh wavelengths at the
+  // lowest frequency of interest; the paper holds that its time-domain model with absorbing
+  // border needs no such rule. Checked by shrinking the quarter half-sphere around the 30 ms
+  // pulse (its spectrum's centroid near 20 Hz, λ_R = c_R/f = 11.7 m): the velocity at 2 m over a
+  // window of 0.08 s, long enough for every reflection of the smaller domains to pass the
+  // receiver, against the halfspace reference. Criteria as for Lamb's problem, down to a radius
+  // of 0.6 λ_R (a fifth of the 3 λ_R rule).
+  const auto profile = test::homogeneous();
+  const double rayleigh_speed = 0.9274 * profile[0].shear_wave_speed_m_per_s();  // ν = 0.3
+  const double wavelength = rayleigh_speed / 20.0;
+  const double t_end = 0.08;
+  for (double radius : {14.0, 10.0, 7.0}) {
+    HemisphereMeshSpec spec;
+    spec.radius_m = radius;
+    spec.element_size_m = 0.25;
+    spec.loaded_half_size_m = 1e9;
+    spec.symmetric_x = spec.symmetric_y = true;
+    const LambRun run = run_lamb(profile, hemisphere_mesh(spec, profile), {2.0}, 0.03, t_end);
+    const Comparison c = compare(run.times, run.fe[0], run.reference[0], run.reference_dt, t_end);
+    std::printf("radius %.0f m = %.2f lambda_R: peak ratio %.4f, correlation %.4f\n", radius,
+                radius / wavelength, c.peak_ratio, c.correlation);
+    EXPECT_NEAR(c.peak_ratio, 1.0, 0.05) << "radius " << radius;
+    EXPECT_GE(c.correlation, 0.98) << "radius " << radius;
+  }
+  // Control: the smallest domain without its dashpots (a free border) fails the criteria.
+  HemisphereMeshSpec spec;
+  spec.radius_m = 7.0;
+  spec.element_size_m = 0.25;
+  spec.loaded_half_size_m = 1e9;
+  spec.symmetric_x = spec.symmetric_y = true;
+  const LambRun free = run_lamb(profile, hemisphere_mesh(spec, profile), {2.0}, 0.03, t_end, false);
+  const Comparison c = compare(free.times, free.fe[0], free.reference[0], free.reference_dt, t_end);
+  std::printf("radius 7 m, free border: peak ratio %.4f, correlation %.4f\n", c.peak_ratio, c.correlation);
+  EXPECT_TRUE(std::abs(c.peak_ratio - 1.0) > 0.05 || c.correlation < 0.98);
 }
 
 }  // namespace

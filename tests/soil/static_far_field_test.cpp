@@ -9,6 +9,7 @@
 
 #include "railvib/halfspace/static_closed_form.hpp"
 #include "railvib/soil/explicit_dynamics.hpp"
+#include "railvib/soil/hemisphere_mesh.hpp"
 #include "railvib/soil/infinite_elements.hpp"
 #include "railvib/soil/surface.hpp"
 #include "railvib_test.hpp"
@@ -19,23 +20,34 @@ namespace {
 
 struct Settlement {
   double early = 0.0, late = 0.0;  ///< u_z (down) at 2 m at 0.6 s and 1.2 s
+  double dt = 0.0;
 };
 
-Settlement held_disc(bool infinite_elements) {
-  const auto profile = test::homogeneous();
+/// How the truncation's static stiffness enters: none (dashpots only), the condensed infinite
+/// elements inside K (explicit) or on the boundary DOFs implicitly.
+enum class Far { dashpots, explicit_ie, implicit_ie };
+
+Mesh quarter_box() {
   BoxMeshSpec spec;
   spec.half_length_m = spec.half_width_m = spec.depth_m = 12.0;
   spec.element_size_m = 0.5;
   spec.core_half_size_m = 1e9;
   spec.symmetric_x = spec.symmetric_y = true;
-  const Mesh mesh = box_mesh(spec, profile);
+  return box_mesh(spec, test::homogeneous());
+}
+
+Settlement held_disc(const Mesh& mesh, Far far) {
+  const auto profile = test::homogeneous();
   const auto layers = elasticities(profile);
   ElasticOperator k(mesh, layers);
-  if (infinite_elements)
+  if (far == Far::explicit_ie)
     k.add_boundary_stiffness(mesh, infinite_element_stiffness(mesh, layers, Eigen::Vector3d::Zero()));
   const double dt = 0.9 * critical_time_step_s(k, 100);
   CentralDifference solver(k, lysmer_dashpots(mesh, profile), dt);
   solver.set_fixed_dofs(symmetry_constraints(mesh));
+  if (far == Far::implicit_ie)
+    solver.set_implicit_boundary_stiffness(mesh,
+                                           infinite_element_stiffness(mesh, layers, Eigen::Vector3d::Zero()));
   const SurfaceLocator surface(mesh);
   Footprint disc;
   disc.shape = Footprint::Shape::disc;
@@ -45,6 +57,7 @@ Settlement held_disc(bool infinite_elements) {
   const double peak = 1e5, ramp = 0.1;
   Eigen::VectorXd f = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(k.dofs()));
   Settlement s;
+  s.dt = dt;
   auto settlement = [&] {
     double u = 0.0;
     for (std::size_t a = 0; a < 4; ++a)
@@ -70,14 +83,51 @@ TEST(SoilStaticFarField, AHeldLoadSettlesToTheStaticHalfspaceWithInfiniteElement
   const auto profile = test::homogeneous();
   const double expected =
       halfspace::static_disc_flexibility(profile[0].shear_modulus_pa(), 0.3, 1.0, 2.0, 0.0)(2, 2);
-  const Settlement with = held_disc(true);
-  const Settlement without = held_disc(false);
+  const Mesh mesh = quarter_box();
+  const Settlement with = held_disc(mesh, Far::explicit_ie);
+  const Settlement without = held_disc(mesh, Far::dashpots);
   std::printf("static disc at 2 m: %.4e m/N; with IE %.4e (0.6 s) %.4e (1.2 s); dashpots only %.4e %.4e\n",
               expected, with.early, with.late, without.early, without.late);
   EXPECT_NEAR(with.late / expected, 1.0, 0.05);
   EXPECT_LT(std::abs(with.late - with.early), 0.01 * std::abs(with.late));
   EXPECT_TRUE(std::abs(without.late / expected - 1.0) > 0.05 ||
               std::abs(without.late - without.early) > 0.01 * std::abs(without.late));
+}
+
+TEST(SoilStaticFarField, ImplicitInfiniteElementsOnTheHalfSphereKeepTheStaticPartAndTheTimeStep) {
+  // The paper's geometry: a quarter half-sphere of 12 m (0.5 m elements in the core) with the
+  // infinite elements on its spherical border (pole at the centre, the ideal CIN3D8 geometry),
+  // the same held disc. Treated implicitly (CentralDifference::set_implicit_boundary_stiffness)
+  // they keep the stable step of the dashpot-only model, where inside K they cut it; the
+  // settlement at 2 m is the static disc value within 5 % and does not drift (1 %). The same
+  // run with the box of the previous test checks the box border too.
+  const auto profile = test::homogeneous();
+  const double expected =
+      halfspace::static_disc_flexibility(profile[0].shear_modulus_pa(), 0.3, 1.0, 2.0, 0.0)(2, 2);
+  HemisphereMeshSpec spec;
+  spec.radius_m = 12.0;
+  spec.element_size_m = 0.5;
+  spec.loaded_half_size_m = 1e9;
+  spec.symmetric_x = spec.symmetric_y = true;
+  const Mesh sphere = hemisphere_mesh(spec, profile);
+  const Settlement implicit_ie = held_disc(sphere, Far::implicit_ie);
+  const Settlement explicit_ie = held_disc(sphere, Far::explicit_ie);
+  const Settlement dashpots = held_disc(sphere, Far::dashpots);
+  const Settlement box = held_disc(quarter_box(), Far::implicit_ie);
+  std::printf(
+      "half-sphere, static disc at 2 m %.4e m/N: implicit IE %.4e (0.6 s) %.4e (1.2 s), dt %.3g s; "
+      "explicit IE %.4e, dt %.3g s; dashpots only %.4e %.4e, dt %.3g s; box with implicit IE %.4e %.4e\n",
+      expected, implicit_ie.early, implicit_ie.late, implicit_ie.dt, explicit_ie.late, explicit_ie.dt,
+      dashpots.early, dashpots.late, dashpots.dt, box.early, box.late);
+  EXPECT_NEAR(implicit_ie.late / expected, 1.0, 0.05);
+  EXPECT_LT(std::abs(implicit_ie.late - implicit_ie.early), 0.01 * std::abs(implicit_ie.late));
+  EXPECT_EQ(implicit_ie.dt, dashpots.dt);  // the explicit limit is the interior's
+  EXPECT_LT(explicit_ie.dt, 0.9 * dashpots.dt);
+  EXPECT_NEAR(box.late / expected, 1.0, 0.05);
+  EXPECT_LT(std::abs(box.late - box.early), 0.01 * std::abs(box.late));
+  // Control: without the infinite elements the half-sphere creeps or misses.
+  EXPECT_TRUE(std::abs(dashpots.late / expected - 1.0) > 0.05 ||
+              std::abs(dashpots.late - dashpots.early) > 0.01 * std::abs(dashpots.late));
 }
 
 }  // namespace

@@ -182,6 +182,20 @@ TrackLoads read_track_loads(const std::filesystem::path& dir) {
   return loads;
 }
 
+/// The [halfspace] validation load (point, circle or rectangle at the origin) as an FE footprint.
+soil::Footprint validation_footprint(const HalfspaceBlock& block) {
+  const halfspace::SurfaceLoad load = halfspace::surface_load(block);
+  soil::Footprint f;
+  f.shape = load.shape == halfspace::SurfaceLoad::Shape::point  ? soil::Footprint::Shape::point
+            : load.shape == halfspace::SurfaceLoad::Shape::disc ? soil::Footprint::Shape::disc
+                                                                : soil::Footprint::Shape::rectangle;
+  f.radius_m = load.radius_m;
+  f.length_m = load.length_m;
+  f.width_m = load.width_m;
+  f.angle_rad = load.angle_rad;
+  return f;
+}
+
 }  // namespace
 
 int run_halfspace(const HalfspaceArgs& args) {
@@ -362,47 +376,79 @@ int run_soil(const SoilArgs& args) {
   const auto layers = read_soil_layers(root);
   const auto receivers = read_receivers(root);
   const auto block = read_halfspace_block(root);
-  const soil::FeSoilOptions options = soil::read_soil_fe_block(root);
+  const soil::FeSoilOptions options = soil::read_soil_fe_block(root, document.base_directory());
   for (const char* b : kTrackBlocks) root.skip(b);
   root.reject_unknown_keys();
   document.throw_if_errors();
   const std::string source = document.source_name();
   if (layers.empty()) throw InvalidInput(source + ": [[soil.layers]] is missing: `soil` needs the soil");
   if (receivers.empty()) throw InvalidInput(source + ": [[receivers]] is missing: `soil` needs receivers");
-  const TrackLoads track = read_track_loads(args.loads_dir);  // checked before the long run
+  if (args.loads_dir.empty() && !args.time) {
+    throw InvalidInput("soil: give --loads DIR (a `railvib track` output) or --time (the [halfspace] load)");
+  }
+  // The loads are read and checked before the long run.
+  soil::FeLoads loads;
+  double time_origin_s = 0.0;
+  const HalfspaceBlock footprint_source = block.value_or(HalfspaceBlock{});
+  if (args.time) {
+    if (!block || !block->force_history) {
+      throw InvalidInput(source + ": halfspace.force_history is not given: --time needs a force history CSV");
+    }
+    const CsvTable history =
+        read_csv(document.base_directory() / *block->force_history, {"time_s", "force_n"});
+    loads.from_rest = true;
+    loads.dt_s = uniform_step(history, "time_s");
+    loads.forces_n = {history.column("force_n")};
+    loads.footprints = {validation_footprint(*block)};
+    time_origin_s = history.column("time_s").front();
+  } else {
+    const TrackLoads track = read_track_loads(args.loads_dir);
+    loads.dt_s = track.dt_s;
+    loads.forces_n = track.forces_n;
+    for (double x : track.sleeper_x_m) {
+      soil::Footprint f;
+      f.shape = soil::Footprint::Shape::rectangle;
+      f.centre_m = Eigen::Vector2d(x, 0.0);
+      f.length_m = footprint_source.sleeper_length_m;
+      f.width_m = footprint_source.sleeper_width_m;
+      f.angle_rad = 0.5 * std::numbers::pi;  // the sleeper's length lies across the track (y)
+      loads.footprints.push_back(f);
+    }
+    time_origin_s = track.time_origin_s;
+  }
   std::error_code ec;
   std::filesystem::create_directories(args.out_dir, ec);
   if (ec) {
     throw InvalidInput(
         fmt::format("--out = \"{}\": cannot create the folder: {}", args.out_dir, ec.message()));
   }
-  soil::FeLoads loads;
-  loads.dt_s = track.dt_s;
-  loads.forces_n = track.forces_n;
-  const HalfspaceBlock footprint_source = block.value_or(HalfspaceBlock{});
-  for (double x : track.sleeper_x_m) {
-    soil::Footprint f;
-    f.shape = soil::Footprint::Shape::rectangle;
-    f.centre_m = Eigen::Vector2d(x, 0.0);
-    f.length_m = footprint_source.sleeper_length_m;
-    f.width_m = footprint_source.sleeper_width_m;
-    f.angle_rad = 0.5 * std::numbers::pi;  // the sleeper's length lies across the track (y)
-    loads.footprints.push_back(f);
-  }
-  const auto result = soil::run_fe_soil(layers, options, loads, receivers, [](const soil::FeProgress& p) {
-    spdlog::info("step {}/{}, t = {:.4f} s, elapsed {:.0f} s, remaining {:.0f} s", p.step, p.steps, p.time_s,
-                 p.elapsed_s, p.remaining_s);
-  });
-  halfspace::ReceiverVelocities v;
-  v.dt_s = track.dt_s;
-  v.velocity_m_per_s = result.velocity_m_per_s;
+  // Every file is staged under a temporary name and renamed only when the run has succeeded.
   StagedOutput out(args.out_dir);
-  out.add("receivers.csv",
-          [&](std::ostream& o) { write_receivers_csv(o, receivers, v, track.time_origin_s); });
+  std::vector<double> volume_times;
+  std::vector<std::string> volume_files;
+  const soil::VolumeSnapshotSink write_volume = [&](const soil::Mesh& mesh, double t,
+                                                    const Eigen::VectorXd& u, const Eigen::VectorXd& v) {
+    volume_files.push_back(fmt::format("volume_{:05d}.vtu", volume_files.size()));
+    volume_times.push_back(t);
+    out.add(volume_files.back(), [&](std::ostream& o) { soil::write_volume_vtu(o, mesh, u, v, t); });
+  };
+  const auto result = soil::run_fe_soil(
+      layers, options, loads, receivers,
+      [](const soil::FeProgress& p) {
+        spdlog::info("step {}/{}, t = {:.4f} s, elapsed {:.0f} s, remaining {:.0f} s", p.step, p.steps,
+                     p.time_s, p.elapsed_s, p.remaining_s);
+      },
+      write_volume);
+  if (!volume_files.empty()) {
+    out.add("volume.pvd", [&](std::ostream& o) { soil::write_pvd(o, volume_times, volume_files); });
+  }
+  halfspace::ReceiverVelocities v;
+  v.dt_s = loads.dt_s;
+  v.velocity_m_per_s = result.velocity_m_per_s;
+  out.add("receivers.csv", [&](std::ostream& o) { write_receivers_csv(o, receivers, v, time_origin_s); });
   // Displacement and acceleration in the same layout, with their own unit suffixes.
   std::vector<double> record_time(result.time_s.size());
-  for (std::size_t i = 0; i < record_time.size(); ++i)
-    record_time[i] = track.time_origin_s + result.time_s[i];
+  for (std::size_t i = 0; i < record_time.size(); ++i) record_time[i] = time_origin_s + result.time_s[i];
   auto write_field = [&](std::ostream& o, const std::vector<std::array<std::vector<double>, 3>>& field,
                          const char* symbol, const char* unit) {
     std::vector<std::string> header{"time_s"};
@@ -426,6 +472,10 @@ int run_soil(const SoilArgs& args) {
   summary["largest_edge_m"] = result.mesh.largest_edge_m;
   summary["worst_jacobian_ratio"] = result.mesh.worst_jacobian_ratio;
   summary["least_elements_per_wavelength"] = result.mesh.least_elements_per_wavelength;
+  summary["least_elements_per_wavelength_near_receivers"] = result.mesh.least_elements_per_wavelength_in_zone;
+  summary["geometry"] = options.geometry == soil::FeSoilOptions::Geometry::box          ? "box"
+                        : options.geometry == soil::FeSoilOptions::Geometry::hemisphere ? "hemisphere"
+                                                                                        : "file";
   summary["time_step_s"] = result.time_step_s;
   summary["stability_limit_s"] = result.stability_limit_s;
   summary["steps"] = result.steps;
@@ -441,6 +491,10 @@ int run_soil(const SoilArgs& args) {
                             ? "Lysmer-Kuhlemeyer dashpots and condensed infinite elements; loads relative to "
                               "their first sample"
                             : "Lysmer-Kuhlemeyer dashpots only; loads relative to their first sample";
+  if (loads.from_rest)
+    summary["boundary"] = options.infinite_elements
+                              ? "Lysmer-Kuhlemeyer dashpots and condensed infinite elements; load from rest"
+                              : "Lysmer-Kuhlemeyer dashpots only; load from rest";
   out.add("summary.json", [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
   if (!result.snapshots.empty()) {
     std::vector<double> times;
@@ -475,7 +529,7 @@ int run_check(const CheckArgs& args) {
   const auto layers = read_soil_layers(root);
   const auto receivers = read_receivers(root);
   (void)read_halfspace_block(root);
-  (void)soil::read_soil_fe_block(root);
+  (void)soil::read_soil_fe_block(root, document.base_directory());
   root.reject_unknown_keys();
   document.throw_if_errors();
   print_derived(c, layers, receivers);

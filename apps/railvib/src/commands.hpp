@@ -33,6 +33,7 @@ struct HalfspaceArgs {
 struct SoilArgs {
   std::string case_file;
   std::string loads_dir;  ///< a `railvib track` output folder
+  bool time = false;      ///< the [halfspace] load and force history at the origin instead
   std::string out_dir;
 };
 

@@ -64,11 +64,15 @@ int main(int argc, char** argv) {
       "soil", "3D FE soil (explicit, Lysmer dashpots) under the sleeper forces of a track run");
   soil_cmd->add_option("CASE", soil.case_file, "Case file (TOML; default: the embedded case)")
       ->check(CLI::ExistingFile);
+  auto* soil_loads = soil_cmd
+                         ->add_option("--loads", soil.loads_dir,
+                                      "A `railvib track` output folder (sleepers.csv, sleeper_forces.csv)")
+                         ->check(CLI::ExistingDirectory);
   soil_cmd
-      ->add_option("--loads", soil.loads_dir,
-                   "A `railvib track` output folder (sleepers.csv, sleeper_forces.csv)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+      ->add_flag("--time", soil.time,
+                 "Validation load instead: the [halfspace] load (point, circle or rectangle) at the origin "
+                 "with halfspace.force_history, from rest")
+      ->excludes(soil_loads);
   soil_cmd->add_option("--out", soil.out_dir, "Output folder")->required();
 
   try {

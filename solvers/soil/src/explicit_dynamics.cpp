@@ -1,5 +1,8 @@
 #include "railvib/soil/explicit_dynamics.hpp"
 
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -116,6 +119,109 @@ void CentralDifference::set_rayleigh_damping(const Eigen::VectorXd& mass_damping
   }
 }
 
+struct CentralDifference::ImplicitBoundary {
+  std::vector<Eigen::Index> dofs;                            ///< global DOF of each local one
+  Eigen::SparseMatrix<double> stiffness;                     ///< K_b on the local DOFs
+  Eigen::SparseMatrix<double> old_velocity;                  ///< M/Δt − ½ a M − ½ C on the local DOFs
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> factor;  ///< of M' + Δt K_b
+  std::vector<char> fixed;                                   ///< local DOF held at zero
+  Eigen::VectorXd u, v_old, rhs;
+};
+
+void CentralDifference::set_implicit_boundary_stiffness(const Mesh& mesh,
+                                                        const std::vector<FaceStiffness>& faces) {
+  RAILVIB_VERIFY(faces.size() == mesh.absorbing_faces.size(), "one boundary stiffness per truncation face");
+  auto b = std::make_shared<ImplicitBoundary>();
+  std::map<std::int32_t, Eigen::Index> local_node;
+  auto local = [&](std::int32_t node) {
+    auto [it, inserted] = local_node.try_emplace(node, static_cast<Eigen::Index>(local_node.size()));
+    if (inserted) {
+      for (int c = 0; c < 3; ++c) b->dofs.push_back(3 * static_cast<Eigen::Index>(node) + c);
+    }
+    return it->second;
+  };
+  for (const BoundaryFace& f : mesh.absorbing_faces) {
+    for (auto n : f.nodes) (void)local(n);
+  }
+  for (auto n : dashpots_.nodes) (void)local(n);
+  const auto size = static_cast<Eigen::Index>(b->dofs.size());
+  std::vector<Eigen::Triplet<double>> k, lhs, old;
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const auto& nodes = mesh.absorbing_faces[i].nodes;
+    for (int a = 0; a < 4; ++a) {
+      for (int c = 0; c < 4; ++c) {
+        const Eigen::Index ra = 3 * local(nodes[static_cast<std::size_t>(a)]);
+        const Eigen::Index rc = 3 * local(nodes[static_cast<std::size_t>(c)]);
+        for (int i3 = 0; i3 < 3; ++i3)
+          for (int j3 = 0; j3 < 3; ++j3) k.emplace_back(ra + i3, rc + j3, faces[i](3 * a + i3, 3 * c + j3));
+      }
+    }
+  }
+  const Eigen::VectorXd& m = k_.lumped_mass();
+  for (Eigen::Index l = 0; l < size; ++l) {
+    const Eigen::Index d = b->dofs[static_cast<std::size_t>(l)];
+    const double a_m = mass_damping_.size() > 0 ? mass_damping_[d] : 0.0;
+    lhs.emplace_back(l, l, m[d] / dt_ + 0.5 * a_m);
+    old.emplace_back(l, l, m[d] / dt_ - 0.5 * a_m);
+  }
+  for (std::size_t i = 0; i < dashpots_.nodes.size(); ++i) {
+    const Eigen::Index r = 3 * local(dashpots_.nodes[i]);
+    for (int i3 = 0; i3 < 3; ++i3) {
+      for (int j3 = 0; j3 < 3; ++j3) {
+        lhs.emplace_back(r + i3, r + j3, 0.5 * dashpots_.damping_n_s_per_m[i](i3, j3));
+        old.emplace_back(r + i3, r + j3, -0.5 * dashpots_.damping_n_s_per_m[i](i3, j3));
+      }
+    }
+  }
+  b->stiffness.resize(size, size);
+  b->stiffness.setFromTriplets(k.begin(), k.end());
+  for (const auto& t : k) lhs.emplace_back(t.row(), t.col(), dt_ * t.value());
+  // Fixed DOFs: identity rows and columns (their velocity is 0).
+  b->fixed.assign(static_cast<std::size_t>(size), 0);
+  std::map<Eigen::Index, Eigen::Index> local_dof;
+  for (Eigen::Index l = 0; l < size; ++l) local_dof[b->dofs[static_cast<std::size_t>(l)]] = l;
+  for (const Eigen::Index d : fixed_) {
+    if (auto it = local_dof.find(d); it != local_dof.end())
+      b->fixed[static_cast<std::size_t>(it->second)] = 1;
+  }
+  std::vector<Eigen::Triplet<double>> kept;
+  for (const auto& t : lhs) {
+    if (!b->fixed[static_cast<std::size_t>(t.row())] && !b->fixed[static_cast<std::size_t>(t.col())])
+      kept.push_back(t);
+  }
+  for (Eigen::Index l = 0; l < size; ++l) {
+    if (b->fixed[static_cast<std::size_t>(l)]) kept.emplace_back(l, l, 1.0);
+  }
+  Eigen::SparseMatrix<double> a(size, size);
+  a.setFromTriplets(kept.begin(), kept.end());
+  b->old_velocity.resize(size, size);
+  b->old_velocity.setFromTriplets(old.begin(), old.end());
+  b->factor.compute(a);
+  RAILVIB_VERIFY(b->factor.info() == Eigen::Success, "implicit boundary matrix is not positive definite");
+  b->u.resize(size);
+  b->v_old.resize(size);
+  boundary_ = std::move(b);
+}
+
+void CentralDifference::update_implicit_boundary(const Eigen::VectorXd& force, double& strain) {
+  ImplicitBoundary& b = *boundary_;
+  const auto size = static_cast<Eigen::Index>(b.dofs.size());
+  for (Eigen::Index l = 0; l < size; ++l) {
+    const Eigen::Index d = b.dofs[static_cast<std::size_t>(l)];
+    b.u[l] = u_[d];
+    b.v_old[l] = v_old_[d];
+  }
+  const Eigen::VectorXd ku = b.stiffness * b.u;
+  strain += b.u.dot(ku);
+  b.rhs = b.old_velocity * b.v_old - ku;
+  for (Eigen::Index l = 0; l < size; ++l) {
+    const Eigen::Index d = b.dofs[static_cast<std::size_t>(l)];
+    b.rhs[l] = b.fixed[static_cast<std::size_t>(l)] ? 0.0 : b.rhs[l] + force[d] - f_int_[d];
+  }
+  const Eigen::VectorXd v = b.factor.solve(b.rhs);
+  for (Eigen::Index l = 0; l < size; ++l) v_[b.dofs[static_cast<std::size_t>(l)]] = v[l];
+}
+
 void CentralDifference::set_state(const Eigen::VectorXd& displacement, const Eigen::VectorXd& velocity) {
   u_ = displacement;
   v_ = velocity;
@@ -144,10 +250,14 @@ void CentralDifference::step(const Eigen::VectorXd& force) {
       v_[i] += dt_ * inverse_mass_[i] * (force[i] - f_int_[i]);
     }
   }
-  for (std::size_t i = 0; i < dashpots_.nodes.size(); ++i) {
-    const Eigen::Index d = 3 * dashpots_.nodes[i];
-    v_.segment<3>(d) = update_old_[i] * v_old_.segment<3>(d) +
-                       update_force_[i] * (force.segment<3>(d) - f_int_.segment<3>(d));
+  if (boundary_) {
+    update_implicit_boundary(force, strain);
+  } else {
+    for (std::size_t i = 0; i < dashpots_.nodes.size(); ++i) {
+      const Eigen::Index d = 3 * dashpots_.nodes[i];
+      v_.segment<3>(d) = update_old_[i] * v_old_.segment<3>(d) +
+                         update_force_[i] * (force.segment<3>(d) - f_int_.segment<3>(d));
+    }
   }
   for (const Eigen::Index d : fixed_) v_[d] = 0.0;
 #pragma omp parallel for reduction(+ : kinetic, work, work_end, work_begin) schedule(static)

@@ -11,14 +11,30 @@
 #include "railvib/common/fft.hpp"
 #include "railvib/soil/elastic_operator.hpp"
 #include "railvib/soil/explicit_dynamics.hpp"
+#include "railvib/soil/gmsh_import.hpp"
+#include "railvib/soil/hemisphere_mesh.hpp"
 #include "railvib/soil/infinite_elements.hpp"
+#include "railvib/soil/volume_locator.hpp"
 
 namespace railvib::soil {
 
-FeSoilOptions read_soil_fe_block(CaseTable& root) {
+FeSoilOptions read_soil_fe_block(CaseTable& root, const std::filesystem::path& case_directory) {
   FeSoilOptions o;
   auto t = root.table("soil_fe");
   if (!t) return o;
+  const std::string geometry = t->choice("geometry", "hemisphere", {"hemisphere", "box", "file"});
+  o.geometry = geometry == "box"    ? FeSoilOptions::Geometry::box
+               : geometry == "file" ? FeSoilOptions::Geometry::file
+                                    : FeSoilOptions::Geometry::hemisphere;
+  if (o.geometry == FeSoilOptions::Geometry::file) {
+    const std::filesystem::path file = t->required_string("mesh_file");
+    o.mesh_file = file.is_absolute() ? file : case_directory / file;
+  }
+  o.mesh_scale_to_m = t->number("mesh_scale_to_m", o.mesh_scale_to_m, Bounds::positive());
+  o.radius_m = t->number("radius_m", o.radius_m, Bounds::positive());
+  o.inner_box_half_size_m =
+      t->number("inner_box_half_size_m", o.inner_box_half_size_m, Bounds::non_negative());
+  o.inner_box_depth_m = t->number("inner_box_depth_m", o.inner_box_depth_m, Bounds::non_negative());
   o.fmax_hz = t->number("fmax_hz", o.fmax_hz, Bounds::positive());
   o.elements_per_wavelength =
       t->number("elements_per_wavelength", o.elements_per_wavelength, Bounds::at_least(2.0));
@@ -32,20 +48,60 @@ FeSoilOptions read_soil_fe_block(CaseTable& root) {
   o.infinite_elements = t->boolean("infinite_elements", o.infinite_elements);
   o.duration_s = t->number("duration_s", o.duration_s, Bounds::non_negative());
   o.snapshot_interval_s = t->number("snapshot_interval_s", o.snapshot_interval_s, Bounds::non_negative());
+  o.volume_snapshots = t->boolean("volume_snapshots", o.volume_snapshots);
   t->reject_unknown_keys();
   return o;
 }
 
+Mesh fe_soil_mesh(const std::vector<SoilLayer>& profile, const FeSoilOptions& o) {
+  double slowest = std::numeric_limits<double>::infinity();
+  for (const SoilLayer& s : profile) slowest = std::min(slowest, s.shear_wave_speed_m_per_s());
+  const double element_size = slowest / (o.fmax_hz * o.elements_per_wavelength);
+  if (o.geometry == FeSoilOptions::Geometry::file) {
+    GmshImportOptions import;
+    import.scale_to_m = o.mesh_scale_to_m;
+    import.symmetric_y = o.symmetric_y;
+    return read_gmsh_mesh(o.mesh_file, profile, import);
+  }
+  if (o.geometry == FeSoilOptions::Geometry::hemisphere) {
+    if (element_size >= 0.1 * o.radius_m) {
+      throw InvalidInput(fmt::format(
+          "soil_fe: the element size c_S,min/(fmax_hz · elements_per_wavelength) = {:.3g} m must be below "
+          "radius_m/10 = {:.3g} m: raise fmax_hz or elements_per_wavelength, or enlarge radius_m",
+          element_size, 0.1 * o.radius_m));
+    }
+    HemisphereMeshSpec spec;
+    spec.radius_m = o.radius_m;
+    spec.element_size_m = element_size;
+    spec.core_half_size_m = o.inner_box_half_size_m;
+    spec.core_depth_m = o.inner_box_depth_m;
+    spec.loaded_half_size_m = o.core_half_size_m;
+    spec.grading_ratio = o.grading_ratio;
+    spec.symmetric_y = o.symmetric_y;
+    return hemisphere_mesh(spec, profile);
+  }
+  BoxMeshSpec spec;
+  spec.half_length_m = o.half_length_m;
+  spec.half_width_m = o.half_width_m;
+  spec.depth_m = o.depth_m;
+  spec.element_size_m = element_size;
+  spec.core_half_size_m = o.core_half_size_m;
+  spec.grading_ratio = o.grading_ratio;
+  spec.symmetric_y = o.symmetric_y;
+  return box_mesh(spec, profile);
+}
+
 FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptions& o, const FeLoads& loads,
                         const std::vector<Receiver>& receivers,
-                        const std::function<void(const FeProgress&)>& progress) {
+                        const std::function<void(const FeProgress&)>& progress,
+                        const VolumeSnapshotSink& volume_snapshot) {
   const auto started = std::chrono::steady_clock::now();
   RAILVIB_VERIFY(!loads.forces_n.empty() && loads.forces_n.size() == loads.footprints.size(),
                  "one force history per footprint");
   for (const Receiver& r : receivers) {
-    if (r.z_m != 0.0) {
-      throw InvalidInput(fmt::format(
-          "receiver '{}': z_m = {}: the FE soil run records surface receivers only", r.name, r.z_m));
+    if (r.z_m > 0.0) {
+      throw InvalidInput(fmt::format("receiver '{}': z_m = {} > 0: receivers lie on (z_m = 0) or in the soil",
+                                     r.name, r.z_m));
     }
     if (o.symmetric_y && r.y_m < 0.0) {
       throw InvalidInput(
@@ -53,32 +109,30 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
                       "y >= 0; mirror the receiver to y_m = {}",
                       r.name, r.y_m, -r.y_m));
     }
-    if (std::abs(r.x_m) > o.half_length_m || std::abs(r.y_m) > o.half_width_m) {
+    if (o.geometry == FeSoilOptions::Geometry::box &&
+        (std::abs(r.x_m) > o.half_length_m || std::abs(r.y_m) > o.half_width_m)) {
       throw InvalidInput(
           fmt::format("receiver '{}' at ({}, {}) m lies outside the FE box (half sizes {} × {} m): "
                       "enlarge soil_fe.half_length_m / half_width_m",
                       r.name, r.x_m, r.y_m, o.half_length_m, o.half_width_m));
     }
+    const double distance = Eigen::Vector3d(r.x_m, r.y_m, r.z_m).norm();
+    if (o.geometry == FeSoilOptions::Geometry::hemisphere && distance >= o.radius_m) {
+      throw InvalidInput(fmt::format(
+          "receiver '{}' at ({}, {}, {}) m lies {:.3g} m from the centre, outside the FE half-sphere of "
+          "soil_fe.radius_m = {} m: enlarge the radius",
+          r.name, r.x_m, r.y_m, r.z_m, distance, o.radius_m));
+    }
   }
-  double slowest = std::numeric_limits<double>::infinity();
-  for (const SoilLayer& s : profile) slowest = std::min(slowest, s.shear_wave_speed_m_per_s());
-  BoxMeshSpec spec;
-  spec.half_length_m = o.half_length_m;
-  spec.half_width_m = o.half_width_m;
-  spec.depth_m = o.depth_m;
-  spec.element_size_m = slowest / (o.fmax_hz * o.elements_per_wavelength);
-  spec.core_half_size_m = o.core_half_size_m;
-  spec.grading_ratio = o.grading_ratio;
-  spec.symmetric_y = o.symmetric_y;
-  const Mesh mesh = box_mesh(spec, profile);
+  const Mesh mesh = fe_soil_mesh(profile, o);
 
   FeRunResult result;
-  result.mesh = mesh_report(mesh, profile, o.fmax_hz);
+  double farthest_receiver = 0.0;
+  for (const Receiver& r : receivers)
+    farthest_receiver = std::max(farthest_receiver, std::hypot(r.x_m, r.y_m));
+  result.mesh = mesh_report(mesh, profile, o.fmax_hz, std::max(farthest_receiver, o.core_half_size_m));
   const auto layers = elasticities(profile);
   ElasticOperator k(mesh, layers);
-  if (o.infinite_elements) {
-    k.add_boundary_stiffness(mesh, infinite_element_stiffness(mesh, layers, Eigen::Vector3d::Zero()));
-  }
   // Rayleigh damping fitted to each layer's β on [f_max/10, f_max] (the analysed band).
   std::vector<double> a_layer, b_layer;
   double b_max = 0.0;
@@ -96,6 +150,10 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
   CentralDifference solver(k, lysmer_dashpots(mesh, profile), dt);
   solver.set_fixed_dofs(symmetry_constraints(mesh));
   if (b_max > 0.0) solver.set_rayleigh_damping(k.layer_weighted_mass(a_layer), b_layer);
+  if (o.infinite_elements) {
+    solver.set_implicit_boundary_stiffness(mesh,
+                                           infinite_element_stiffness(mesh, layers, Eigen::Vector3d::Zero()));
+  }
 
   const SurfaceLocator surface(mesh);
   // Every footprint that carries a load change must lie inside the box (its mirror half outside
@@ -104,7 +162,7 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
   std::vector<double> change(loads.forces_n.size(), 0.0);
   for (std::size_t s = 0; s < loads.forces_n.size(); ++s) {
     for (double f : loads.forces_n[s])
-      change[s] = std::max(change[s], std::abs(f - loads.forces_n[s].front()));
+      change[s] = std::max(change[s], std::abs(f - (loads.from_rest ? 0.0 : loads.forces_n[s].front())));
     largest_change = std::max(largest_change, change[s]);
   }
   std::vector<NodalWeights> load_weights;
@@ -115,16 +173,23 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
     const double expected = o.symmetric_y && loads.footprints[s].centre_m.y() == 0.0 ? 0.5 : 1.0;
     if (share < (1.0 - 1e-6) * expected && change[s] > 1e-3 * largest_change) {
       throw InvalidInput(fmt::format(
-          "load {} at x = {} m carries a force change of {:.4g} N but lies {:.0f} % outside the FE box "
-          "(soil_fe.half_length_m = {} m, half_width_m = {} m): enlarge the box",
-          s, loads.footprints[s].centre_m.x(), change[s], 100.0 * (1.0 - share / expected), o.half_length_m,
-          o.half_width_m));
+          "load {} at x = {} m carries a force change of {:.4g} N but lies {:.0f} % outside the FE domain "
+          "({}): enlarge it",
+          s, loads.footprints[s].centre_m.x(), change[s], 100.0 * (1.0 - share / expected),
+          o.geometry == FeSoilOptions::Geometry::box
+              ? fmt::format("soil_fe.half_length_m = {} m, half_width_m = {} m", o.half_length_m,
+                            o.half_width_m)
+              : fmt::format("soil_fe.radius_m = {} m", o.radius_m)));
     }
   }
   std::vector<NodalWeights> receiver_weights;
+  const VolumeLocator volume(mesh);
   for (const Receiver& r : receivers) {
-    const auto w = surface.locate(r.x_m, r.y_m);
-    RAILVIB_VERIFY(w.has_value(), "receiver inside the box but not on a surface face");
+    const auto w = volume.locate(Eigen::Vector3d(r.x_m, r.y_m, r.z_m));
+    if (!w) {
+      throw InvalidInput(fmt::format("receiver '{}' at ({}, {}, {}) m lies outside the FE mesh", r.name,
+                                     r.x_m, r.y_m, r.z_m));
+    }
     receiver_weights.push_back(*w);
   }
 
@@ -144,7 +209,8 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
   std::vector<std::vector<double>> filtered;
   for (const auto& f : loads.forces_n) {
     std::vector<double> relative(f.size());
-    for (std::size_t i = 0; i < f.size(); ++i) relative[i] = f[i] - f.front();
+    const double reference = loads.from_rest ? 0.0 : f.front();
+    for (std::size_t i = 0; i < f.size(); ++i) relative[i] = f[i] - reference;
     filtered.push_back(low_pass_filtered(relative, loads.dt_s, std::min(o.fmax_hz, 0.5 / loads.dt_s), 0.2));
   }
   // Force of footprint s at time t, linear between samples.
@@ -194,7 +260,7 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
     const double t_half = solver.time_s() - 0.5 * dt;
     std::vector<Eigen::Vector3d> current(receivers.size(), Eigen::Vector3d::Zero());
     for (std::size_t j = 0; j < receivers.size(); ++j) {
-      for (std::size_t a = 0; a < 4; ++a) {
+      for (std::size_t a = 0; a < receiver_weights[j].nodes.size(); ++a) {
         current[j] +=
             receiver_weights[j].weights[a] * solver.velocity().segment<3>(3 * receiver_weights[j].nodes[a]);
       }
@@ -213,7 +279,7 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
     // Displacements uⁿ⁺¹ at t_{n+1}, interpolated the same way.
     std::vector<Eigen::Vector3d> current_u(receivers.size(), Eigen::Vector3d::Zero());
     for (std::size_t j = 0; j < receivers.size(); ++j) {
-      for (std::size_t a = 0; a < 4; ++a) {
+      for (std::size_t a = 0; a < receiver_weights[j].nodes.size(); ++a) {
         current_u[j] += receiver_weights[j].weights[a] *
                         solver.displacement().segment<3>(3 * receiver_weights[j].nodes[a]);
       }
@@ -240,6 +306,9 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
             {solver.displacement()[d], solver.displacement()[d + 1], solver.displacement()[d + 2]});
       }
       result.snapshots.push_back(std::move(snap));
+      if (o.volume_snapshots && volume_snapshot) {
+        volume_snapshot(mesh, solver.time_s(), solver.displacement(), solver.velocity());
+      }
       next_snapshot += o.snapshot_interval_s;
     }
     const auto now = std::chrono::steady_clock::now();

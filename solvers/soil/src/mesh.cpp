@@ -157,6 +157,25 @@ Mesh box_mesh(const BoxMeshSpec& spec, const std::vector<SoilLayer>& profile) {
   return mesh;
 }
 
+std::vector<std::array<std::int32_t, 4>> ground_surface_faces(const Mesh& mesh) {
+  // The six faces of a hex8 in VTK order, each counter-clockwise seen from outside.
+  static constexpr int kFaces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                       {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+  std::vector<std::array<std::int32_t, 4>> faces;
+  for (const auto& e : mesh.elements) {
+    for (const auto& face : kFaces) {
+      std::array<std::int32_t, 4> f{};
+      bool on_surface = true;
+      for (std::size_t a = 0; a < 4; ++a) {
+        f[a] = e[static_cast<std::size_t>(face[a])];
+        on_surface = on_surface && mesh.nodes[static_cast<std::size_t>(f[a])].z() == 0.0;
+      }
+      if (on_surface) faces.push_back(f);
+    }
+  }
+  return faces;
+}
+
 std::vector<Eigen::Index> symmetry_constraints(const Mesh& mesh) {
   std::vector<Eigen::Index> dofs;
   for (std::size_t n = 0; n < mesh.node_count(); ++n) {
@@ -167,7 +186,8 @@ std::vector<Eigen::Index> symmetry_constraints(const Mesh& mesh) {
   return dofs;
 }
 
-MeshReport mesh_report(const Mesh& mesh, const std::vector<SoilLayer>& profile, double fmax_hz) {
+MeshReport mesh_report(const Mesh& mesh, const std::vector<SoilLayer>& profile, double fmax_hz,
+                       double zone_radius_m) {
   static constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
                                         {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
   // At corner c the three edges towards its neighbours in ξ, η, ζ (right-handed order).
@@ -179,6 +199,7 @@ MeshReport mesh_report(const Mesh& mesh, const std::vector<SoilLayer>& profile, 
   r.absorbing_faces = mesh.absorbing_faces.size();
   r.smallest_edge_m = std::numeric_limits<double>::infinity();
   r.least_elements_per_wavelength = std::numeric_limits<double>::infinity();
+  r.least_elements_per_wavelength_in_zone = std::numeric_limits<double>::infinity();
   for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
     const auto& n = mesh.elements[e];
     auto x = [&](int i) -> const Eigen::Vector3d& {
@@ -201,6 +222,12 @@ MeshReport mesh_report(const Mesh& mesh, const std::vector<SoilLayer>& profile, 
     r.worst_jacobian_ratio = std::min(r.worst_jacobian_ratio, jmax > 0.0 ? jmin / jmax : -1.0);
     const double cs = profile[static_cast<std::size_t>(mesh.element_layer[e])].shear_wave_speed_m_per_s();
     r.least_elements_per_wavelength = std::min(r.least_elements_per_wavelength, cs / fmax_hz / longest);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int c = 0; c < 8; ++c) centre += 0.125 * x(c);
+    if (centre.norm() <= zone_radius_m) {
+      r.least_elements_per_wavelength_in_zone =
+          std::min(r.least_elements_per_wavelength_in_zone, cs / fmax_hz / longest);
+    }
   }
   return r;
 }

@@ -11,14 +11,9 @@
 namespace railvib::soil {
 
 SurfaceLocator::SurfaceLocator(const Mesh& mesh) : mesh_(mesh) {
-  // Surface faces: element tops (nodes 4–7) with every node at z = 0.
   smallest_ = std::numeric_limits<double>::infinity();
   Eigen::Vector2d low(INFINITY, INFINITY), high(-INFINITY, -INFINITY);
-  for (const auto& e : mesh.elements) {
-    const std::array<std::int32_t, 4> top{e[4], e[5], e[6], e[7]};
-    bool surface = true;
-    for (auto n : top) surface = surface && mesh.nodes[static_cast<std::size_t>(n)].z() == 0.0;
-    if (!surface) continue;
+  for (const auto& top : ground_surface_faces(mesh)) {
     Face f{top, Eigen::Vector2d(INFINITY, INFINITY), Eigen::Vector2d(-INFINITY, -INFINITY)};
     for (auto n : top) {
       const Eigen::Vector2d p = mesh.nodes[static_cast<std::size_t>(n)].head<2>();

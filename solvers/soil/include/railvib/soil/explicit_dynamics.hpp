@@ -13,9 +13,11 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "railvib/soil/elastic_operator.hpp"
+#include "railvib/soil/infinite_elements.hpp"
 #include "railvib/soil/mesh.hpp"
 
 namespace railvib::soil {
@@ -70,6 +72,20 @@ class CentralDifference {
   /// DOFs held at zero (symmetry rollers): their velocity and displacement stay 0.
   void set_fixed_dofs(std::vector<Eigen::Index> dofs) { fixed_ = std::move(dofs); }
 
+  /// The condensed infinite elements K_b of the truncation faces (infinite_elements.hpp),
+  /// treated implicitly on the boundary nodes instead of inside K (which would cut the stable
+  /// step by 2–4: the elements are stiff for short waves along the border). The boundary DOFs
+  /// then solve, with M' = M/Δt + ½ a M + ½ C,
+  ///   (M' + Δt K_b) v^{n+½} = (M/Δt − ½ a M − ½ C) v^{n−½} + fⁿ − K uⁿ − K_b uⁿ,
+  /// i.e. K_b acts on u^{n+1} = uⁿ + Δt v^{n+½}: one sparse Cholesky factorisation (at the first
+  /// step), one solve per step. For one DOF the recurrence m' u^{n+1} − (m' + m − Δt² k) uⁿ +
+  /// m u^{n−1} = 0 (m' = m + Δt² k_b, k = k_i + k_b) has root product m/m' <= 1 and is stable for
+  /// Δt² (k_i − k_b) < 4m: the boundary stiffness never lowers the explicit limit. Its static
+  /// part is exact (at rest K u + K_b u = f); the Δt K_b term adds a dissipation that vanishes
+  /// like (ωΔt)² at low frequency. Eⁿ then includes ½ uᵀK_b u but is no longer balanced exactly.
+  /// Call after set_fixed_dofs and set_rayleigh_damping.
+  void set_implicit_boundary_stiffness(const Mesh& mesh, const std::vector<FaceStiffness>& faces);
+
   /// Sets u⁰ and v^{−½} (before the first step).
   void set_state(const Eigen::VectorXd& displacement, const Eigen::VectorXd& velocity);
 
@@ -88,6 +104,11 @@ class CentralDifference {
   long steps_ = 0;
   Eigen::VectorXd u_, v_, v_old_, f_int_, inverse_mass_;
   std::vector<Eigen::Index> fixed_;
+  /// Implicit boundary (set_implicit_boundary_stiffness): its DOFs, K_b on them, the factor of
+  /// the left-hand side and the per-DOF right-hand-side coefficient of v^{n−½} (plus −½ C).
+  struct ImplicitBoundary;
+  std::shared_ptr<ImplicitBoundary> boundary_;
+  void update_implicit_boundary(const Eigen::VectorXd& force, double& strain);
   Eigen::VectorXd mass_damping_;                                 ///< a M per DOF (empty: none)
   std::vector<double> b_per_layer_;                              ///< b per layer (empty: none)
   Eigen::VectorXd update_interior_old_, update_interior_force_;  ///< per DOF with a M

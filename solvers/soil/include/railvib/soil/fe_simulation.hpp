@@ -1,16 +1,18 @@
-// A soil run of the FE model: the box mesh of the [soil_fe] block, vertical sleeper (or other
-// footprint) loads with force histories, central differences, and the surface velocity at the
-// receivers sampled at the load record's times.
+// A soil run of the FE model: the mesh of the [soil_fe] block (the paper's half-sphere, a box or
+// a Gmsh file), vertical footprint loads (sleepers, or a validation point, disc or rectangle)
+// with force histories, central differences, and the motion at the receivers (on the surface or
+// buried, interpolated in their element) sampled at the load record's times.
 //
-// Loads are taken relative to their first sample (the soil is in equilibrium under the initial
-// load). The truncation carries Lysmer dashpots and, optionally, the condensed infinite
-// elements that give it the far field's static stiffness (without them a held load creeps;
-// reference/infinite-elements-and-boundaries.md §2.3, options c and b). They are low-pass filtered at fmax
-// (zero-phase FFT filter, raised-cosine taper over the top 20 %), the band the mesh resolves, as the
-// halfspace synthesis band-limits them. Material damping is not modelled yet (β of the layers is ignored and
-// reported).
+// Sleeper loads are taken relative to their first sample (the soil is in equilibrium under the
+// initial load); validation loads act from rest. Both are low-pass filtered at f_max (zero-phase
+// FFT filter, raised-cosine taper over the top 20 %), the band the mesh resolves, as the
+// halfspace synthesis band-limits them. The truncation carries Lysmer dashpots and, optionally,
+// the condensed infinite elements that give it the far field's static stiffness (without them a
+// held load creeps; reference/infinite-elements-and-boundaries.md §2.3, options c and b).
+// Material damping is Rayleigh damping fitted to each layer's β on [f_max/10, f_max].
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -26,29 +28,51 @@ namespace railvib::soil {
 
 /// The [soil_fe] block (docs/input.md).
 struct FeSoilOptions {
+  /// The soil domain: the paper's half-sphere (hemisphere_mesh.hpp), a box (box_mesh) or a Gmsh
+  /// file of the user's (gmsh_import.hpp; its border faces carry the dashpots).
+  enum class Geometry { hemisphere, box, file };
+  Geometry geometry = Geometry::hemisphere;
+  std::filesystem::path mesh_file;       ///< geometry = file: MSH 4.1 (relative to the case file)
+  double mesh_scale_to_m = 1.0;          ///< geometry = file: the file's length unit in metres
   double fmax_hz = 80.0;                 ///< highest frequency to resolve
   double elements_per_wavelength = 8.0;  ///< at fmax in the slowest layer's shear wave
+  double radius_m = 20.0;                ///< half-sphere radius
+  double inner_box_half_size_m = 0.0;    ///< half-sphere: its box core's half size (0: 0.4 R)
+  double inner_box_depth_m = 0.0;        ///< half-sphere: its box core's depth (0: automatic)
   double half_length_m = 20.0;           ///< box: x ∈ [−L, L] (along the track)
   double half_width_m = 20.0;            ///< y ∈ [−W, W], or [0, W] with symmetric_y
   double depth_m = 20.0;
   double core_half_size_m = 5.0;  ///< uniform elements within this distance of the origin
-  double grading_ratio = 1.0;     ///< growth per element beyond it; 1 = uniform
+  double grading_ratio = 1.0;     ///< growth per element beyond it (box or inner box); 1 = uniform
   double time_step_factor = 0.9;  ///< Δt / stability limit; (0, 1)
   bool symmetric_y = true;        ///< mesh y >= 0 only; loads and receivers symmetric about y = 0
-  /// The truncation's static stiffness (infinite_elements.hpp). Off by default: the condensed
-  /// elements are stiff for short waves along the boundary and cut the stable time step by
-  /// about 4 on 0.25 m meshes (2/ω_max 1.2e-4 s against 4.6e-4 s), until they are treated
-  /// implicitly.
+  /// The truncation's static stiffness: the condensed infinite elements (infinite_elements.hpp)
+  /// on the border, treated implicitly (CentralDifference::set_implicit_boundary_stiffness), so
+  /// they do not lower the stable step. Off by default, as in the paper's explicit runs (Abaqus
+  /// holds the static boundary force constant during a dynamic step): loads are changes from
+  /// an equilibrium, the dashpots absorb them, and on the paper's layered site the elements'
+  /// spring adds a late 20–40 Hz disturbance to the tram response (docs/theory.md). On for
+  /// sustained load changes (a held load creeps on dashpots alone) or static displacements.
   bool infinite_elements = false;
   double duration_s = 0.0;           ///< 0: the duration of the load record
   double snapshot_interval_s = 0.0;  ///< ground-surface snapshots (VTU) every this long; 0: none
+  bool volume_snapshots = false;     ///< also the whole soil volume at the same instants
 };
 
-/// Reads [soil_fe]; its defaults when the block is absent.
-[[nodiscard]] FeSoilOptions read_soil_fe_block(CaseTable& root);
+/// Reads [soil_fe]; its defaults when the block is absent. A relative mesh_file is taken
+/// relative to `case_directory`.
+[[nodiscard]] FeSoilOptions read_soil_fe_block(CaseTable& root,
+                                               const std::filesystem::path& case_directory = ".");
+
+/// The mesh of the [soil_fe] options: element size c_S,min/(f_max · elements per wavelength).
+[[nodiscard]] Mesh fe_soil_mesh(const std::vector<SoilLayer>& profile, const FeSoilOptions& options);
 
 /// Vertical loads (downward positive) sampled at Δt on footprints.
 struct FeLoads {
+  /// false: the soil is in equilibrium under the first sample and the run takes the loads
+  /// relative to it (sleeper forces that include the static axle load); true: the soil starts
+  /// unloaded at rest and the forces act as given (validation pulses).
+  bool from_rest = false;
   double dt_s = 0.0;
   std::vector<Footprint> footprints;
   std::vector<std::vector<double>> forces_n;
@@ -73,9 +97,17 @@ struct FeRunResult {
   long steps = 0;
 };
 
-/// Runs the FE soil; `progress` (may be empty) is called about every 2 s of wall time.
+/// The state of the whole mesh at a snapshot instant (volume_snapshots).
+using VolumeSnapshotSink =
+    std::function<void(const Mesh& mesh, double time_s, const Eigen::VectorXd& displacement_m,
+                       const Eigen::VectorXd& velocity_m_per_s)>;
+
+/// Runs the FE soil; `progress` (may be empty) is called about every 2 s of wall time and
+/// `volume_snapshot` (may be empty) at each snapshot instant when options.volume_snapshots is set.
+/// Receivers may lie anywhere in the soil (z <= 0); their motion is interpolated in their element.
 [[nodiscard]] FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptions& options,
                                       const FeLoads& loads, const std::vector<Receiver>& receivers,
-                                      const std::function<void(const FeProgress&)>& progress = {});
+                                      const std::function<void(const FeProgress&)>& progress = {},
+                                      const VolumeSnapshotSink& volume_snapshot = {});
 
 }  // namespace railvib::soil

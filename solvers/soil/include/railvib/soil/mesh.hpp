@@ -8,6 +8,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -59,6 +60,11 @@ struct BoxMeshSpec {
 /// the box depth). Throws InvalidInput naming the field for impossible specifications.
 [[nodiscard]] Mesh box_mesh(const BoxMeshSpec& spec, const std::vector<SoilLayer>& profile);
 
+/// The element faces on the ground surface z = 0 (every node exactly at z = 0), counter-clockwise
+/// seen from above (outward). Any face of an element may lie there (shell elements of the
+/// half-sphere touch the surface with a side face).
+[[nodiscard]] std::vector<std::array<std::int32_t, 4>> ground_surface_faces(const Mesh& mesh);
+
 /// The DOFs held at zero on the mesh's symmetry planes: u_x on x = 0, u_y on y = 0.
 [[nodiscard]] std::vector<Eigen::Index> symmetry_constraints(const Mesh& mesh);
 
@@ -78,8 +84,12 @@ struct MeshReport {
   /// Elements per shear wavelength at f_max, the least over elements (largest edge against
   /// the element's layer's c_S / f_max).
   double least_elements_per_wavelength = 0.0;
+  /// The same over the elements whose centre lies within `zone_radius_m` of the origin (the
+  /// loaded zone and the receivers; equal to the overall figure when no zone is given).
+  double least_elements_per_wavelength_in_zone = 0.0;
 };
 
-[[nodiscard]] MeshReport mesh_report(const Mesh& mesh, const std::vector<SoilLayer>& profile, double fmax_hz);
+[[nodiscard]] MeshReport mesh_report(const Mesh& mesh, const std::vector<SoilLayer>& profile, double fmax_hz,
+                                     double zone_radius_m = INFINITY);
 
 }  // namespace railvib::soil

@@ -1,6 +1,6 @@
-// Field snapshots of the ground surface for ParaView: VTK XML unstructured grids (.vtu, ASCII)
-// of the surface faces with the nodal velocity and displacement, and a .pvd collection that
-// lists them with their times.
+// Field snapshots for ParaView: VTK XML unstructured grids (.vtu, ASCII) of the ground-surface
+// faces or of the whole hexahedral mesh, with the nodal velocity and displacement, and a .pvd
+// collection that lists them with their times.
 #pragma once
 
 #include <array>
@@ -27,6 +27,12 @@ struct SurfaceSnapshot {
 
 /// Writes one snapshot as a VTU file (points in the mesh's coordinates).
 void write_surface_vtu(std::ostream& out, const Mesh& mesh, const SurfaceSnapshot& snapshot);
+
+/// Writes the whole mesh at one instant as a VTU file: hexahedra (VTK_HEXAHEDRON), the nodal
+/// velocity [m/s] and displacement [m] (node-major (u_x, u_y, u_z), size 3 × nodes), the cell's
+/// layer, and the time [s] as the field TimeValue.
+void write_volume_vtu(std::ostream& out, const Mesh& mesh, const Eigen::VectorXd& displacement,
+                      const Eigen::VectorXd& velocity, double time_s);
 
 /// Writes the PVD collection of `files` (relative names) at `times_s`.
 void write_pvd(std::ostream& out, const std::vector<double>& times_s, const std::vector<std::string>& files);
