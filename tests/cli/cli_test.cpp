@@ -602,6 +602,30 @@ TEST(Cli, SoilRunsValidationLoadsOnTheHalfSphereAndOnAGmshMesh) {
   const RunResult neither = run("soil " + quoted(dir / "case.toml") + " --out " + quoted(dir / "x"), dir);
   EXPECT_EQ(neither.exit_code, kBadInput);
   EXPECT_THAT(neither.err, AllOf(HasSubstr("--loads"), HasSubstr("--time")));
+
+  // Keys of another geometry, volume snapshots without their instants, and a load the half
+  // model cannot represent (a rectangle turned by 45° about y = 0): bad input naming the key.
+  auto bad_soil = [&](const std::string& name, const std::string& text) {
+    write_text(dir / name, text);
+    return run("soil " + quoted(dir / name) + " --time --out " + quoted(dir / "x"), dir);
+  };
+  const std::string pulse_case =
+      with_key(shipped_case(), "load_radius_m", "0.5\nforce_history = \"pulse.csv\"") + buried;
+  const RunResult box_key = bad_soil("box_key.toml", pulse_case + "\n[soil_fe]\nhalf_length_m = 10.0\n");
+  EXPECT_EQ(box_key.exit_code, kBadInput);
+  EXPECT_THAT(box_key.err, AllOf(HasSubstr("soil_fe.half_length_m"), HasSubstr("geometry = \"hemisphere\"")));
+  const RunResult volume = bad_soil("volume.toml", pulse_case + "\n[soil_fe]\nvolume_snapshots = true\n");
+  EXPECT_EQ(volume.exit_code, kBadInput);
+  EXPECT_THAT(volume.err, AllOf(HasSubstr("soil_fe.volume_snapshots"), HasSubstr("snapshot_interval_s")));
+  std::string turned = with_key(with_key(shipped_case(), "load", "\"rectangle\""), "load_radius_m",
+                                "0\nforce_history = \"pulse.csv\"\nload_length_m = 2.5\nload_width_m = "
+                                "0.25\nload_angle_deg = 45");
+  turned.erase(turned.find("load_radius_m = 0\n"), std::string("load_radius_m = 0\n").size());
+  const RunResult asymmetric =
+      bad_soil("turned.toml",
+               turned + "\n[soil_fe]\nfmax_hz = 20.0\nelements_per_wavelength = 4.0\nradius_m = 22.0\n");
+  EXPECT_EQ(asymmetric.exit_code, kBadInput);
+  EXPECT_THAT(asymmetric.err, AllOf(HasSubstr("not symmetric about y = 0"), HasSubstr("symmetric_y")));
 }
 
 }  // namespace

@@ -2,11 +2,13 @@
 // ground velocity at 2 m and 8 m from `railvib halfspace --loads` (the analytical layered
 // halfspace) and from `railvib soil --loads` (the FE half-sphere with dashpots), compared in a
 // common band. The two methods share only the sleeper forces and the soil profile.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -94,6 +96,51 @@ TEST(TramPipeline, FeHalfSphereAndAnalyticalHalfspaceAgreeOnTheTramResponse) {
   std::printf("against a 25 %% stiffer soil: peak %.3f, correlation %.3f\n", control.peak_ratio,
               control.correlation);
   EXPECT_TRUE(std::abs(control.peak_ratio - 1.0) > 0.15 || control.correlation < 0.95);
+}
+
+TEST(TramPipeline, ValidationLoadsOfSoilTimeMatchHalfspaceTime) {
+  // `railvib soil --time` and `railvib halfspace --time` solve the same problem: the [halfspace]
+  // load at the origin with a 60 ms Hann pulse of 10 kN from rest, on the paper's layered site.
+  // FE: the half-sphere of 20 m at 40 Hz (8 elements per shear wavelength); both compared
+  // below 30 Hz over 0.3 s. A circle of 0.5 m and a point load (on the symmetry plane y = 0 of
+  // the half model: it must carry half the load there). Bounds as for the tram: 15 %, 0.95.
+  // Measured (peak / correlation): circle 0.996 / 0.996, 1.016 / 0.999, 1.041 / 0.996,
+  // 1.038 / 0.975; point 1.001 / 0.996, 1.029 / 0.998, 1.049 / 0.996, 1.044 / 0.976 (R2 vz, R2 vy,
+  // R8 vz, R8 vy). A point load given its whole force on the symmetry plane gave twice this.
+  const fs::path dir = test::temporary_folder("validation_loads");
+  std::string pulse = "time_s,force_n\n";
+  for (int i = 0; i <= 3000; ++i) {
+    const double t = i * 1e-4;
+    pulse += fmt::format("{:.6f},{:.10g}\n", t,
+                         t < 0.06 ? 1e4 * std::pow(std::sin(std::numbers::pi * t / 0.06), 2) : 0.0);
+  }
+  write_text(dir / "pulse.csv", pulse);
+  for (const std::string load : {"circle", "point"}) {
+    const std::string text = with_key(with_key(shipped_case(), "load", "\"" + load + "\""), "load_radius_m",
+                                      "0.5\nforce_history = \"pulse.csv\"");
+    std::string case_text = text;
+    if (load == "point") {  // a point has no radius (the key would be unused: an error)
+      const std::size_t at = case_text.find("load_radius_m = 0.5\n");
+      ASSERT_NE(at, std::string::npos);
+      case_text.erase(at, std::string("load_radius_m = 0.5\n").size());
+    }
+    write_text(dir / (load + ".toml"), case_text + "\n[soil_fe]\nfmax_hz = 40.0\n");
+    const RunResult hs = run(
+        "-q halfspace " + quoted(dir / (load + ".toml")) + " --time --out " + quoted(dir / ("hs_" + load)),
+        dir);
+    ASSERT_EQ(hs.exit_code, kSuccess) << hs.err;
+    const RunResult fe = run(
+        "-q soil " + quoted(dir / (load + ".toml")) + " --time --out " + quoted(dir / ("fe_" + load)), dir);
+    ASSERT_EQ(fe.exit_code, kSuccess) << fe.err;
+    for (const std::string key : {"R2_vz_m_per_s", "R2_vy_m_per_s", "R8_vz_m_per_s", "R8_vy_m_per_s"}) {
+      const Agreement a = agreement(dir / ("fe_" + load) / "receivers.csv",
+                                    dir / ("hs_" + load) / "receivers.csv", key, 30.0);
+      std::printf("%s load, %s: FE/halfspace peak %.3f, correlation %.3f\n", load.c_str(), key.c_str(),
+                  a.peak_ratio, a.correlation);
+      EXPECT_NEAR(a.peak_ratio, 1.0, 0.15) << load << " " << key;
+      EXPECT_GE(a.correlation, 0.95) << load << " " << key;
+    }
+  }
 }
 
 }  // namespace

@@ -126,7 +126,7 @@ TEST(CentralDifference, ResultsDoNotDependOnTheThreadCount) {
   HemisphereMeshSpec spec;
   spec.radius_m = 8.0;
   spec.element_size_m = 0.5;
-  spec.loaded_half_size_m = 1.0;
+  spec.core_half_size_m = 1.0;
   spec.grading_ratio = 1.2;
   spec.symmetric_y = true;
   const Mesh mesh = hemisphere_mesh(spec, profile);

@@ -150,12 +150,12 @@ TEST(HemisphereMesh, RejectsACoreThatDoesNotFitOrMissesTheInterfaces) {
   HemisphereMeshSpec spec;
   spec.radius_m = 10.0;
   spec.element_size_m = 0.5;
-  spec.core_half_size_m = 7.0;  // corner at 9.9 m from the centre > 0.9 R
-  expect_invalid(spec, test::homogeneous(), "core_half_size_m");
-  spec.core_half_size_m = 4.0;
-  spec.core_depth_m = 2.0;  // above the interface at 2.5 m
-  expect_invalid(spec, test::paper_layered(), "core_depth_m");
-  spec.core_depth_m = 4.0;
+  spec.inner_box_half_size_m = 7.0;  // corner at 9.9 m from the centre > 0.9 R
+  expect_invalid(spec, test::homogeneous(), "inner_box_half_size_m");
+  spec.inner_box_half_size_m = 4.0;
+  spec.inner_box_depth_m = 2.0;  // above the interface at 2.5 m
+  expect_invalid(spec, test::paper_layered(), "inner_box_depth_m");
+  spec.inner_box_depth_m = 4.0;
   EXPECT_NO_THROW(hemisphere_mesh(spec, test::paper_layered()));
 }
 

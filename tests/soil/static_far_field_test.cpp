@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "railvib/common/errors.hpp"
 #include "railvib/halfspace/static_closed_form.hpp"
 #include "railvib/soil/explicit_dynamics.hpp"
 #include "railvib/soil/hemisphere_mesh.hpp"
@@ -36,13 +37,14 @@ Mesh quarter_box() {
   return box_mesh(spec, test::homogeneous());
 }
 
-Settlement held_disc(const Mesh& mesh, Far far) {
+/// `dt_s` = 0: 0.9 of the power-iteration limit of the model.
+Settlement held_disc(const Mesh& mesh, Far far, double dt_s = 0.0) {
   const auto profile = test::homogeneous();
   const auto layers = elasticities(profile);
   ElasticOperator k(mesh, layers);
   if (far == Far::explicit_ie)
     k.add_boundary_stiffness(mesh, infinite_element_stiffness(mesh, layers, Eigen::Vector3d::Zero()));
-  const double dt = 0.9 * critical_time_step_s(k, 100);
+  const double dt = dt_s > 0.0 ? dt_s : 0.9 * critical_time_step_s(k, 100);
   CentralDifference solver(k, lysmer_dashpots(mesh, profile), dt);
   solver.set_fixed_dofs(symmetry_constraints(mesh));
   if (far == Far::implicit_ie)
@@ -98,7 +100,7 @@ TEST(SoilStaticFarField, ImplicitInfiniteElementsOnTheHalfSphereKeepTheStaticPar
   // The paper's geometry: a quarter half-sphere of 12 m (0.5 m elements in the core) with the
   // infinite elements on its spherical border (pole at the centre, the ideal CIN3D8 geometry),
   // the same held disc. Treated implicitly (CentralDifference::set_implicit_boundary_stiffness)
-  // they keep the stable step of the dashpot-only model, where inside K they cut it; the
+  // they run at the stable step of the dashpot-only model, where inside K they cut it; the
   // settlement at 2 m is the static disc value within 5 % and does not drift (1 %). The same
   // run with the box of the previous test checks the box border too.
   const auto profile = test::homogeneous();
@@ -107,7 +109,7 @@ TEST(SoilStaticFarField, ImplicitInfiniteElementsOnTheHalfSphereKeepTheStaticPar
   HemisphereMeshSpec spec;
   spec.radius_m = 12.0;
   spec.element_size_m = 0.5;
-  spec.loaded_half_size_m = 1e9;
+  spec.core_half_size_m = 1e9;
   spec.symmetric_x = spec.symmetric_y = true;
   const Mesh sphere = hemisphere_mesh(spec, profile);
   const Settlement implicit_ie = held_disc(sphere, Far::implicit_ie);
@@ -121,8 +123,10 @@ TEST(SoilStaticFarField, ImplicitInfiniteElementsOnTheHalfSphereKeepTheStaticPar
       dashpots.early, dashpots.late, dashpots.dt, box.early, box.late);
   EXPECT_NEAR(implicit_ie.late / expected, 1.0, 0.05);
   EXPECT_LT(std::abs(implicit_ie.late - implicit_ie.early), 0.01 * std::abs(implicit_ie.late));
-  EXPECT_EQ(implicit_ie.dt, dashpots.dt);  // the explicit limit is the interior's
+  // The implicit elements ran at the dashpot model's step; inside K they need a shorter one
+  // (control: at the dashpot model's step the explicit run blows up).
   EXPECT_LT(explicit_ie.dt, 0.9 * dashpots.dt);
+  EXPECT_THROW((void)held_disc(sphere, Far::explicit_ie, dashpots.dt), NumericalError);
   EXPECT_NEAR(box.late / expected, 1.0, 0.05);
   EXPECT_LT(std::abs(box.late - box.early), 0.01 * std::abs(box.late));
   // Control: without the infinite elements the half-sphere creeps or misses.

@@ -182,6 +182,20 @@ TrackLoads read_track_loads(const std::filesystem::path& dir) {
   return loads;
 }
 
+/// Removes the snapshot files of an earlier run in `dir` that this run did not write: surface
+/// and volume VTU files numbered from `surface_count` (`volume_count`) on, and a collection
+/// file without snapshots.
+void remove_stale_snapshots(const std::filesystem::path& dir, std::size_t surface_count,
+                            std::size_t volume_count) {
+  for (const auto& [prefix, count] :
+       {std::pair<std::string, std::size_t>{"surface", surface_count}, {"volume", volume_count}}) {
+    if (count == 0) std::filesystem::remove(dir / (prefix + ".pvd"));
+    for (std::size_t i = count;; ++i) {
+      if (!std::filesystem::remove(dir / fmt::format("{}_{:05d}.vtu", prefix, i))) break;
+    }
+  }
+}
+
 /// The [halfspace] validation load (point, circle or rectangle at the origin) as an FE footprint.
 soil::Footprint validation_footprint(const HalfspaceBlock& block) {
   const halfspace::SurfaceLoad load = halfspace::surface_load(block);
@@ -508,6 +522,7 @@ int run_soil(const SoilArgs& args) {
     out.add("surface.pvd", [&](std::ostream& o) { soil::write_pvd(o, times, files); });
   }
   out.commit();
+  remove_stale_snapshots(args.out_dir, result.snapshots.size(), volume_files.size());
   spdlog::info(
       "FE soil: {} elements, {} nodes, dt {:.3g} s, {} steps in {:.1f} s; wrote receivers.csv, "
       "summary.json in {}",

@@ -61,7 +61,9 @@ int main(int argc, char** argv) {
 
   SoilArgs soil;
   auto* soil_cmd = app.add_subcommand(
-      "soil", "3D FE soil (explicit, Lysmer dashpots) under the sleeper forces of a track run");
+      "soil",
+      "3D FE soil (explicit, Lysmer dashpots) under the sleeper forces of a track run, or under the "
+      "[halfspace] validation load with --time");
   soil_cmd->add_option("CASE", soil.case_file, "Case file (TOML; default: the embedded case)")
       ->check(CLI::ExistingFile);
   auto* soil_loads = soil_cmd

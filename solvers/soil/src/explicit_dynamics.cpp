@@ -103,6 +103,7 @@ CentralDifference::CentralDifference(const ElasticOperator& stiffness, Dashpots 
 
 void CentralDifference::set_rayleigh_damping(const Eigen::VectorXd& mass_damping,
                                              std::vector<double> b_per_layer) {
+  RAILVIB_VERIFY(!boundary_, "set the Rayleigh damping before the implicit boundary stiffness");
   mass_damping_ = mass_damping;
   b_per_layer_ = std::move(b_per_layer);
   const Eigen::VectorXd& m = k_.lumped_mass();

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "railvib/common/errors.hpp"
 #include "railvib/common/fft.hpp"
@@ -18,6 +19,32 @@
 
 namespace railvib::soil {
 
+namespace {
+
+/// The footprint is its own mirror image about y = 0 (what a half model with symmetric_y solves).
+bool symmetric_about_y0(const Footprint& fp) {
+  if (fp.centre_m.y() != 0.0) return false;
+  if (fp.shape != Footprint::Shape::rectangle) return true;
+  const double quarter_turns = fp.angle_rad / (0.5 * std::numbers::pi);
+  return std::abs(quarter_turns - std::round(quarter_turns)) < 1e-9;
+}
+
+/// The [soil_fe] keys that set the extent of the domain, with their values.
+std::string domain_keys(const FeSoilOptions& o) {
+  switch (o.geometry) {
+    case FeSoilOptions::Geometry::box:
+      return fmt::format("soil_fe.half_length_m = {} m, half_width_m = {} m, depth_m = {} m", o.half_length_m,
+                         o.half_width_m, o.depth_m);
+    case FeSoilOptions::Geometry::hemisphere:
+      return fmt::format("soil_fe.radius_m = {} m", o.radius_m);
+    case FeSoilOptions::Geometry::file:
+      break;
+  }
+  return fmt::format("soil_fe.mesh_file = \"{}\"", o.mesh_file.string());
+}
+
+}  // namespace
+
 FeSoilOptions read_soil_fe_block(CaseTable& root, const std::filesystem::path& case_directory) {
   FeSoilOptions o;
   auto t = root.table("soil_fe");
@@ -26,21 +53,37 @@ FeSoilOptions read_soil_fe_block(CaseTable& root, const std::filesystem::path& c
   o.geometry = geometry == "box"    ? FeSoilOptions::Geometry::box
                : geometry == "file" ? FeSoilOptions::Geometry::file
                                     : FeSoilOptions::Geometry::hemisphere;
+  // Keys of another geometry are errors, not silently ignored.
+  const std::string context = fmt::format("geometry = \"{}\"", geometry);
   if (o.geometry == FeSoilOptions::Geometry::file) {
     const std::filesystem::path file = t->required_string("mesh_file");
     o.mesh_file = file.is_absolute() ? file : case_directory / file;
+    if (!std::filesystem::is_regular_file(o.mesh_file)) {
+      t->error("mesh_file", fmt::format("\"{}\" is not a readable file", o.mesh_file.string()));
+    }
+    o.mesh_scale_to_m = t->number("mesh_scale_to_m", o.mesh_scale_to_m, Bounds::positive());
+  } else {
+    for (const char* key : {"mesh_file", "mesh_scale_to_m"}) t->reject_unused(key, context);
   }
-  o.mesh_scale_to_m = t->number("mesh_scale_to_m", o.mesh_scale_to_m, Bounds::positive());
-  o.radius_m = t->number("radius_m", o.radius_m, Bounds::positive());
-  o.inner_box_half_size_m =
-      t->number("inner_box_half_size_m", o.inner_box_half_size_m, Bounds::non_negative());
-  o.inner_box_depth_m = t->number("inner_box_depth_m", o.inner_box_depth_m, Bounds::non_negative());
+  if (o.geometry == FeSoilOptions::Geometry::hemisphere) {
+    o.radius_m = t->number("radius_m", o.radius_m, Bounds::positive());
+    o.inner_box_half_size_m =
+        t->number("inner_box_half_size_m", o.inner_box_half_size_m, Bounds::non_negative());
+    o.inner_box_depth_m = t->number("inner_box_depth_m", o.inner_box_depth_m, Bounds::non_negative());
+  } else {
+    for (const char* key : {"radius_m", "inner_box_half_size_m", "inner_box_depth_m"})
+      t->reject_unused(key, context);
+  }
+  if (o.geometry == FeSoilOptions::Geometry::box) {
+    o.half_length_m = t->number("half_length_m", o.half_length_m, Bounds::positive());
+    o.half_width_m = t->number("half_width_m", o.half_width_m, Bounds::positive());
+    o.depth_m = t->number("depth_m", o.depth_m, Bounds::positive());
+  } else {
+    for (const char* key : {"half_length_m", "half_width_m", "depth_m"}) t->reject_unused(key, context);
+  }
   o.fmax_hz = t->number("fmax_hz", o.fmax_hz, Bounds::positive());
   o.elements_per_wavelength =
       t->number("elements_per_wavelength", o.elements_per_wavelength, Bounds::at_least(2.0));
-  o.half_length_m = t->number("half_length_m", o.half_length_m, Bounds::positive());
-  o.half_width_m = t->number("half_width_m", o.half_width_m, Bounds::positive());
-  o.depth_m = t->number("depth_m", o.depth_m, Bounds::positive());
   o.core_half_size_m = t->number("core_half_size_m", o.core_half_size_m, Bounds::non_negative());
   o.grading_ratio = t->number("grading_ratio", o.grading_ratio, Bounds::closed(1.0, 2.0));
   o.time_step_factor = t->number("time_step_factor", o.time_step_factor, Bounds::open(0.0, 1.0));
@@ -49,6 +92,9 @@ FeSoilOptions read_soil_fe_block(CaseTable& root, const std::filesystem::path& c
   o.duration_s = t->number("duration_s", o.duration_s, Bounds::non_negative());
   o.snapshot_interval_s = t->number("snapshot_interval_s", o.snapshot_interval_s, Bounds::non_negative());
   o.volume_snapshots = t->boolean("volume_snapshots", o.volume_snapshots);
+  if (o.volume_snapshots && o.snapshot_interval_s == 0.0) {
+    t->error("volume_snapshots", "= true needs snapshot_interval_s > 0 (the instants of the snapshots)");
+  }
   t->reject_unknown_keys();
   return o;
 }
@@ -73,9 +119,9 @@ Mesh fe_soil_mesh(const std::vector<SoilLayer>& profile, const FeSoilOptions& o)
     HemisphereMeshSpec spec;
     spec.radius_m = o.radius_m;
     spec.element_size_m = element_size;
-    spec.core_half_size_m = o.inner_box_half_size_m;
-    spec.core_depth_m = o.inner_box_depth_m;
-    spec.loaded_half_size_m = o.core_half_size_m;
+    spec.inner_box_half_size_m = o.inner_box_half_size_m;
+    spec.inner_box_depth_m = o.inner_box_depth_m;
+    spec.core_half_size_m = o.core_half_size_m;
     spec.grading_ratio = o.grading_ratio;
     spec.symmetric_y = o.symmetric_y;
     return hemisphere_mesh(spec, profile);
@@ -126,10 +172,56 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
   }
   const Mesh mesh = fe_soil_mesh(profile, o);
 
+  // The loads and receivers are checked before the costly set-up. Every footprint that carries
+  // a load change must lie inside the domain (its mirror half outside with symmetric_y): a
+  // footprint cut by the truncation would silently lose load. With symmetric_y the half model
+  // answers a load symmetric about y = 0, so each loaded footprint must be one.
+  const SurfaceLocator surface(mesh);
+  double largest_change = 0.0;
+  std::vector<double> change(loads.forces_n.size(), 0.0);
+  for (std::size_t s = 0; s < loads.forces_n.size(); ++s) {
+    for (double f : loads.forces_n[s])
+      change[s] = std::max(change[s], std::abs(f - (loads.from_rest ? 0.0 : loads.forces_n[s].front())));
+    largest_change = std::max(largest_change, change[s]);
+  }
+  std::vector<NodalWeights> load_weights;
+  for (std::size_t s = 0; s < loads.footprints.size(); ++s) {
+    const Footprint& fp = loads.footprints[s];
+    if (o.symmetric_y && change[s] > 1e-3 * largest_change && !symmetric_about_y0(fp)) {
+      throw InvalidInput(fmt::format(
+          "load {} at ({}, {}) m (angle {} deg) is not symmetric about y = 0, which soil_fe.symmetric_y = "
+          "true assumes: centre it on y = 0 with an angle of 0 or 90 deg, or set symmetric_y = false",
+          s, fp.centre_m.x(), fp.centre_m.y(), fp.angle_rad * 180.0 / std::numbers::pi));
+    }
+    load_weights.push_back(footprint_weights(surface, fp));
+    double share = 0.0;
+    for (double w : load_weights.back().weights) share += w;
+    const double expected = o.symmetric_y && fp.centre_m.y() == 0.0 ? 0.5 : 1.0;
+    RAILVIB_VERIFY(share <= (1.0 + 1e-6) * expected, "a footprint carries more than its share of the load");
+    if (share < (1.0 - 1e-6) * expected && change[s] > 1e-3 * largest_change) {
+      throw InvalidInput(fmt::format(
+          "load {} at x = {} m carries a force change of {:.4g} N but lies {:.0f} % outside the FE domain "
+          "({}): enlarge it",
+          s, loads.footprints[s].centre_m.x(), change[s], 100.0 * (1.0 - share / expected), domain_keys(o)));
+    }
+  }
+  std::vector<NodalWeights> receiver_weights;
+  const VolumeLocator volume(mesh);
+  for (const Receiver& r : receivers) {
+    const auto w = volume.locate(Eigen::Vector3d(r.x_m, r.y_m, r.z_m));
+    if (!w) {
+      throw InvalidInput(
+          fmt::format("receiver '{}' at ({}, {}, {}) m lies outside the FE mesh ({}): move it "
+                      "or enlarge the domain",
+                      r.name, r.x_m, r.y_m, r.z_m, domain_keys(o)));
+    }
+    receiver_weights.push_back(*w);
+  }
+
   FeRunResult result;
   double farthest_receiver = 0.0;
   for (const Receiver& r : receivers)
-    farthest_receiver = std::max(farthest_receiver, std::hypot(r.x_m, r.y_m));
+    farthest_receiver = std::max(farthest_receiver, Eigen::Vector3d(r.x_m, r.y_m, r.z_m).norm());
   result.mesh = mesh_report(mesh, profile, o.fmax_hz, std::max(farthest_receiver, o.core_half_size_m));
   const auto layers = elasticities(profile);
   ElasticOperator k(mesh, layers);
@@ -151,46 +243,22 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
   solver.set_fixed_dofs(symmetry_constraints(mesh));
   if (b_max > 0.0) solver.set_rayleigh_damping(k.layer_weighted_mass(a_layer), b_layer);
   if (o.infinite_elements) {
+    // The elements map each border face outwards along the rays from their pole (the origin):
+    // a face seen edge-on or from behind has no such extension.
+    for (const BoundaryFace& f : mesh.absorbing_faces) {
+      Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+      for (auto n : f.nodes) centre += 0.25 * mesh.nodes[static_cast<std::size_t>(n)];
+      if (f.outward_normal.dot(centre) <= 0.1 * centre.norm()) {
+        throw InvalidInput(fmt::format(
+            "soil_fe.infinite_elements = true: the border face at ({:.3g}, {:.3g}, {:.3g}) m does not face "
+            "away "
+            "from the origin, the infinite elements' pole (they extend the border along the rays from it): "
+            "set infinite_elements = false or use a border that surrounds the origin",
+            centre.x(), centre.y(), centre.z()));
+      }
+    }
     solver.set_implicit_boundary_stiffness(mesh,
                                            infinite_element_stiffness(mesh, layers, Eigen::Vector3d::Zero()));
-  }
-
-  const SurfaceLocator surface(mesh);
-  // Every footprint that carries a load change must lie inside the box (its mirror half outside
-  // with symmetric_y): a footprint cut by the truncation would silently lose load.
-  double largest_change = 0.0;
-  std::vector<double> change(loads.forces_n.size(), 0.0);
-  for (std::size_t s = 0; s < loads.forces_n.size(); ++s) {
-    for (double f : loads.forces_n[s])
-      change[s] = std::max(change[s], std::abs(f - (loads.from_rest ? 0.0 : loads.forces_n[s].front())));
-    largest_change = std::max(largest_change, change[s]);
-  }
-  std::vector<NodalWeights> load_weights;
-  for (std::size_t s = 0; s < loads.footprints.size(); ++s) {
-    load_weights.push_back(footprint_weights(surface, loads.footprints[s]));
-    double share = 0.0;
-    for (double w : load_weights.back().weights) share += w;
-    const double expected = o.symmetric_y && loads.footprints[s].centre_m.y() == 0.0 ? 0.5 : 1.0;
-    if (share < (1.0 - 1e-6) * expected && change[s] > 1e-3 * largest_change) {
-      throw InvalidInput(fmt::format(
-          "load {} at x = {} m carries a force change of {:.4g} N but lies {:.0f} % outside the FE domain "
-          "({}): enlarge it",
-          s, loads.footprints[s].centre_m.x(), change[s], 100.0 * (1.0 - share / expected),
-          o.geometry == FeSoilOptions::Geometry::box
-              ? fmt::format("soil_fe.half_length_m = {} m, half_width_m = {} m", o.half_length_m,
-                            o.half_width_m)
-              : fmt::format("soil_fe.radius_m = {} m", o.radius_m)));
-    }
-  }
-  std::vector<NodalWeights> receiver_weights;
-  const VolumeLocator volume(mesh);
-  for (const Receiver& r : receivers) {
-    const auto w = volume.locate(Eigen::Vector3d(r.x_m, r.y_m, r.z_m));
-    if (!w) {
-      throw InvalidInput(fmt::format("receiver '{}' at ({}, {}, {}) m lies outside the FE mesh", r.name,
-                                     r.x_m, r.y_m, r.z_m));
-    }
-    receiver_weights.push_back(*w);
   }
 
   const std::size_t samples = loads.forces_n.front().size();

@@ -444,10 +444,12 @@ void check_and_snap_nodes(Mesh& mesh, const FileNodes& nodes, const std::vector<
                   nodes.tags[f], p.x()));
     }
     if (mesh.symmetric_y && p.y() < -tolerance_m) {
-      fail_at(source, nodes.lines[f],
-              fmt::format(
-                  "node {}: y = {:.9g} m < 0 with symmetric_y: a mesh symmetric about y = 0 covers y >= 0",
-                  nodes.tags[f], p.y()));
+      fail_at(
+          source, nodes.lines[f],
+          fmt::format(
+              "node {}: y = {:.9g} m < 0 with symmetric_y: a mesh symmetric about y = 0 covers y >= 0 (for a "
+              "full mesh set soil_fe.symmetric_y = false)",
+              nodes.tags[f], p.y()));
     }
     if (std::abs(p.z()) <= tolerance_m) p.z() = 0.0;
     if (mesh.symmetric_x && std::abs(p.x()) <= tolerance_m) p.x() = 0.0;

@@ -76,33 +76,33 @@ Mesh hemisphere_mesh(const HemisphereMeshSpec& spec, const std::vector<SoilLayer
   require(radius > 0.0, "radius_m", radius, "must be > 0");
   require(h > 0.0 && h < 0.1 * radius, "element_size_m", h, "must lie in (0, radius_m/10)");
   if (profile.empty()) throw InvalidInput("hemisphere mesh: the soil profile has no layer");
-  const double core_half = spec.core_half_size_m > 0.0 ? spec.core_half_size_m : 0.4 * radius;
+  const double core_half = spec.inner_box_half_size_m > 0.0 ? spec.inner_box_half_size_m : 0.4 * radius;
   double deepest = 0.0, top = 0.0;
   for (std::size_t l = 0; l + 1 < profile.size(); ++l) {
     top += profile[l].thickness_m;
     if (top < radius) deepest = top;
   }
   const double core_depth =
-      spec.core_depth_m > 0.0
-          ? spec.core_depth_m
+      spec.inner_box_depth_m > 0.0
+          ? spec.inner_box_depth_m
           : std::max(0.6 * core_half, deepest > 0.0 ? deepest + std::max(0.1 * radius, 2.0 * h) : 0.0);
   if (deepest > 0.0) {
-    require(core_depth >= deepest + 2.0 * h, "core_depth_m", core_depth,
+    require(core_depth >= deepest + 2.0 * h, "inner_box_depth_m", core_depth,
             fmt::format("must exceed the deepest layer interface ({} m) by two elements ({} m), so that "
-                        "the shell keeps the interfaces horizontal",
+                        "the shell keeps the interfaces horizontal (with a deep interface enlarge radius_m)",
                         deepest, 2.0 * h));
   }
   require(std::sqrt(2.0 * core_half * core_half + core_depth * core_depth) <= 0.9 * radius,
-          "core_half_size_m", core_half,
+          "inner_box_half_size_m", core_half,
           fmt::format("the core corner (c, c, −{}) must lie within 0.9 radius_m = {} m of the centre: "
-                      "reduce core_half_size_m or core_depth_m",
+                      "reduce inner_box_half_size_m or inner_box_depth_m",
                       core_depth, 0.9 * radius));
 
   BoxMeshSpec box;
   box.half_length_m = box.half_width_m = core_half;
   box.depth_m = core_depth;
   box.element_size_m = h;
-  box.core_half_size_m = spec.loaded_half_size_m;
+  box.core_half_size_m = spec.core_half_size_m;
   box.grading_ratio = spec.grading_ratio;
   box.max_element_size_m = std::max(spec.max_element_size_m, h);
   box.symmetric_x = spec.symmetric_x;
@@ -153,8 +153,9 @@ Mesh hemisphere_mesh(const HemisphereMeshSpec& spec, const std::vector<SoilLayer
   const auto base = static_cast<std::int32_t>(mesh.node_count());
   for (std::size_t r = 0; r < ray_node.size(); ++r) {
     const double length = (target[r] - start[r]).norm();
-    const double q = geometric_ratio(length / local_size[r], shells);
-    double reach = 0.0, step = local_size[r];
+    const double first = std::min(local_size[r], length / shells);  // q >= 1: no shrinking ray
+    const double q = geometric_ratio(length / first, shells);
+    double reach = 0.0, step = first;
     for (int k = 1; k <= shells; ++k) {
       reach += step;
       step *= q;

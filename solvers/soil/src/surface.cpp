@@ -110,7 +110,11 @@ NodalWeights footprint_weights(const SurfaceLocator& surface, const Footprint& f
   const double g = 1.0 / std::sqrt(3.0);
   const double cell = 0.25 * surface.smallest_face_m();
   if (fp.shape == Footprint::Shape::point) {
-    add(fp.centre_m, 1.0);
+    // On a symmetry plane of the mesh the point load is shared with its mirror half.
+    double share = 1.0;
+    if (surface.mesh().symmetric_x && fp.centre_m.x() == 0.0) share *= 0.5;
+    if (surface.mesh().symmetric_y && fp.centre_m.y() == 0.0) share *= 0.5;
+    add(fp.centre_m, share);
   } else if (fp.shape == Footprint::Shape::rectangle) {
     RAILVIB_VERIFY(fp.length_m > 0.0 && fp.width_m > 0.0, "rectangle sides must be > 0");
     const int na = std::max(1, static_cast<int>(std::ceil(fp.length_m / cell)));

@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include "railvib/common/errors.hpp"
 #include "railvib/soil/elastic_operator.hpp"
 #include "railvib/soil/infinite_elements.hpp"
 #include "railvib/soil/mesh.hpp"
@@ -70,7 +71,10 @@ class CentralDifference {
   void set_rayleigh_damping(const Eigen::VectorXd& mass_damping, std::vector<double> b_per_layer);
 
   /// DOFs held at zero (symmetry rollers): their velocity and displacement stay 0.
-  void set_fixed_dofs(std::vector<Eigen::Index> dofs) { fixed_ = std::move(dofs); }
+  void set_fixed_dofs(std::vector<Eigen::Index> dofs) {
+    RAILVIB_VERIFY(!boundary_, "set the fixed DOFs before the implicit boundary stiffness");
+    fixed_ = std::move(dofs);
+  }
 
   /// The condensed infinite elements K_b of the truncation faces (infinite_elements.hpp),
   /// treated implicitly on the boundary nodes instead of inside K (which would cut the stable

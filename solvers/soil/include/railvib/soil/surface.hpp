@@ -6,7 +6,8 @@
 // evaluated with composite Gauss points (cells no larger than a quarter of the local face, 2 × 2
 // points each; a disc in polar cells) and the bilinear face shape functions N_a of the face that
 // contains each point. Points outside the mesh (the missing quarters of a quarter mesh) carry
-// nothing, so a symmetric load on a quarter mesh gets its quarter automatically.
+// nothing, so a symmetric load on a quarter mesh gets its quarter automatically; a point load
+// on a symmetry plane gets half (a quarter on the axis of a quarter mesh).
 #pragma once
 
 #include <Eigen/Dense>
@@ -32,6 +33,8 @@ class SurfaceLocator {
   /// The bilinear weights of the four nodes of the surface face containing (x, y); nullopt
   /// outside the meshed surface.
   [[nodiscard]] std::optional<NodalWeights> locate(double x_m, double y_m) const;
+
+  [[nodiscard]] const Mesh& mesh() const { return mesh_; }
 
   /// Smallest surface face edge [m] (sets the load sampling).
   [[nodiscard]] double smallest_face_m() const { return smallest_; }
