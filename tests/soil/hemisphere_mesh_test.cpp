@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 
 #include "railvib/common/errors.hpp"
 #include "railvib/soil/hex8.hpp"
+#include "railvib/soil/volume_locator.hpp"
 #include "railvib/soil/vtu_output.hpp"
 #include "railvib_test.hpp"
 #include "soil_fixture.hpp"
@@ -82,6 +84,41 @@ TEST(HemisphereMesh, QuarterMeshIsAQuarterWithItsSymmetryPlanesFlat) {
   double area = 0.0;
   for (const BoundaryFace& f : mesh.absorbing_faces) area += f.area_m2;
   EXPECT_NEAR(area / (0.5 * std::numbers::pi * 100.0), 1.0, 0.01);
+}
+
+TEST(HemisphereMesh, BuriedPointsAreFoundInTheCurvedShellAndInterpolateLinearFields) {
+  // Receivers in the shell's curved, sheared elements: 2000 random points of the half-sphere
+  // (inside 0.97 R, where the faceted border cannot cut them off) are all found, with weights that
+  // sum to 1 and reproduce a linear field to 1e-9 (the trilinear map reproduces linear fields).
+  const auto profile = test::paper_layered();
+  HemisphereMeshSpec spec;
+  spec.radius_m = 12.0;
+  spec.element_size_m = 0.6;
+  spec.symmetric_y = true;
+  const Mesh mesh = hemisphere_mesh(spec, profile);
+  const VolumeLocator locator(mesh);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto field = [](const Eigen::Vector3d& x) { return 0.3 + 1.7 * x.x() - 0.4 * x.y() + 2.2 * x.z(); };
+  int found = 0, tried = 0;
+  while (tried < 2000) {
+    const Eigen::Vector3d x(12.0 * unit(random), 12.0 * std::abs(unit(random)),
+                            -12.0 * std::abs(unit(random)));
+    if (x.norm() > 0.97 * 12.0) continue;
+    ++tried;
+    const auto w = locator.locate(x);
+    if (!w) continue;
+    ++found;
+    double sum = 0.0, value = 0.0;
+    for (std::size_t a = 0; a < w->nodes.size(); ++a) {
+      sum += w->weights[a];
+      value += w->weights[a] * field(mesh.nodes[static_cast<std::size_t>(w->nodes[a])]);
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+    EXPECT_NEAR(value, field(x), 1e-9);
+  }
+  EXPECT_EQ(found, tried);
+  EXPECT_FALSE(locator.locate(Eigen::Vector3d(0.0, 0.0, -12.5)).has_value());  // below the sphere
 }
 
 TEST(HemisphereMesh, LayerInterfacesStayExactPlanesThroughTheShell) {

@@ -1,0 +1,132 @@
+// The axisymmetric model against the analytical halfspace of this suite, the paper's validation
+// case: a 0.5 m disc on the homogeneous soil (E 250 MPa, ν 0.3, ρ 1500 kg/m³).
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <numbers>
+
+#include "railvib/halfspace/site_response.hpp"
+#include "railvib/halfspace/surface_response.hpp"
+#include "railvib/soil/axisymmetric.hpp"
+#include "railvib_test.hpp"
+#include "soil_fixture.hpp"
+
+namespace railvib::soil {
+namespace {
+
+/// The mesh adapted to f: a square of max(`wavelengths` λ_R, 12 m), elements of
+/// min(λ_R/`per_wavelength`, 1 m).
+AxisymmetricMeshSpec mesh_for(double f_hz, const SoilLayer& soil, double wavelengths, double per_wavelength) {
+  const double rayleigh = 0.9274 * soil.shear_wave_speed_m_per_s() / f_hz;  // c_R/c_S at ν = 0.3
+  AxisymmetricMeshSpec spec;
+  spec.radius_m = spec.depth_m = std::max(wavelengths * rayleigh, 12.0);
+  spec.element_size_m = std::min(rayleigh / per_wavelength, 1.0);
+  spec.load_radius_m = 0.5;
+  return spec;
+}
+
+TEST(AxisymmetricFrequency, DampedSoilMatchesTheHalfspaceFrom5To100Hz) {
+  // The frequency-domain solve (complex moduli, dashpots, one sparse LU per frequency) on a soil
+  // damped enough (β = 0.1) that waves reflected by the border have decayed by e^{−2πβ·2·3} ≈
+  // 2 % before they return to 8 m: |u_z| at 8 m within 5 % of the halfspace with the same β, on
+  // meshes of 4 λ_R and 20 elements per λ_R. (The damping makes the amplitude at 8 m sensitive
+  // to the mesh's phase error through e^{−β k r}: with 10 elements per λ_R it was 12 % low at
+  // 95 Hz. With the paper's β = 0.0002 the reflections do not decay and |u_z| oscillates by
+  // ±20 % about the reference even at 10 λ_R: the study of issue 5.) Control: the reference of a
+  // soil 10 % stiffer is missed by more.
+  auto profile = test::homogeneous();
+  profile[0].damping_ratio = 0.1;
+  auto stiffer = profile;
+  stiffer[0].youngs_modulus_pa *= 1.1;
+  halfspace::SurfaceLoad disc;
+  disc.shape = halfspace::SurfaceLoad::Shape::disc;
+  disc.radius_m = 0.5;
+  std::vector<double> frequencies;
+  for (double f = 5.0; f <= 100.0 + 1e-9; f += 5.0) frequencies.push_back(f);
+  std::vector<halfspace::ComplexFrequency> omegas;
+  for (double f : frequencies) omegas.emplace_back(2.0 * std::numbers::pi * f, 0.0);
+  const std::vector<Eigen::Vector2d> at_8m{Eigen::Vector2d(8.0, 0.0)};
+  const auto reference = halfspace::frequency_sweep(profile, omegas, disc, at_8m, {true, false, false});
+  const auto stiffer_reference =
+      halfspace::frequency_sweep(stiffer, omegas, disc, at_8m, {true, false, false});
+  const auto fe = axisymmetric_frequency_sweep(
+      profile, frequencies, [&](double f) { return mesh_for(f, profile[0], 4.0, 20.0); }, {8.0});
+  double worst = 0.0, worst_control = 0.0;
+  for (std::size_t k = 0; k < frequencies.size(); ++k) {
+    const double ratio = std::abs(fe[k][0]) / std::abs(reference[k][0](2, 2));
+    const double control = std::abs(fe[k][0]) / std::abs(stiffer_reference[k][0](2, 2));
+    worst = std::max(worst, std::abs(ratio - 1.0));
+    worst_control = std::max(worst_control, std::abs(control - 1.0));
+    std::printf("%5.1f Hz: |u_z| FE / halfspace %.4f (the stiffer soil's %.4f)\n", frequencies[k], ratio,
+                control);
+  }
+  std::printf("worst |u_z| error 5–100 Hz: %.4f (control %.4f)\n", worst, worst_control);
+  EXPECT_LT(worst, 0.05);
+  EXPECT_GT(worst_control, 0.05);
+}
+
+TEST(AxisymmetricTime, DiscPulseMatchesTheHalfspaceReferenceAt2And8m) {
+  // The Lamb problem of the 3D tests in the axisymmetric model: a 30 ms Hann pulse of 10 kN on
+  // the 0.5 m disc, a 14 m square of 0.125 m elements with dashpots, no damping; the vertical
+  // surface velocity at 2 and 8 m over 0.08 s (before the border's echoes reach 8 m) against the
+  // halfspace reference. Criteria of the 3D case: peak within 5 %, correlation >= 0.98. Control:
+  // a 10 m domain without dashpots, whose echoes arrive inside the window, fails them.
+  const auto profile = test::homogeneous();
+  const double pulse = 0.03, t_end = 0.08, dt_force = 2.5e-4;
+  std::vector<double> force;
+  for (double t = 0.0; t <= t_end + 1e-12; t += dt_force)
+    force.push_back(t < pulse ? 1e4 * std::pow(std::sin(std::numbers::pi * t / pulse), 2) : 0.0);
+  halfspace::VerticalLoads loads;
+  loads.start = halfspace::VerticalLoads::Start::from_rest;
+  loads.dt_s = dt_force;
+  loads.centres_m = {Eigen::Vector2d::Zero()};
+  loads.footprint.shape = halfspace::SurfaceLoad::Shape::disc;
+  loads.footprint.radius_m = 0.5;
+  loads.forces_n = {force};
+  const auto reference =
+      halfspace::receiver_velocities(profile, loads, {{"A", 2.0, 0.0, 0.0}, {"B", 8.0, 0.0, 0.0}}, 400.0);
+  auto compare = [&](const AxisymmetricTimeResponse& fe, std::size_t j) {
+    const auto& ref = reference.velocity_m_per_s[j][2];
+    double ab = 0.0, aa = 0.0, bb = 0.0, peak_fe = 0.0, peak_ref = 0.0;
+    std::size_t i_fe = 0;
+    for (std::size_t i = 0; i < ref.size() && static_cast<double>(i) * dt_force <= t_end - 1e-3; ++i) {
+      const double t = static_cast<double>(i) * dt_force;
+      while (i_fe + 1 < fe.time_s.size() && fe.time_s[i_fe + 1] < t) ++i_fe;
+      const double w = std::clamp((t - fe.time_s[i_fe]) / (fe.time_s[i_fe + 1] - fe.time_s[i_fe]), 0.0, 1.0);
+      const double a = t < fe.time_s.front()
+                           ? 0.0
+                           : (1.0 - w) * fe.velocity_m_per_s[j][i_fe] + w * fe.velocity_m_per_s[j][i_fe + 1];
+      ab += a * ref[i];
+      aa += a * a;
+      bb += ref[i] * ref[i];
+      peak_fe = std::max(peak_fe, std::abs(a));
+      peak_ref = std::max(peak_ref, std::abs(ref[i]));
+    }
+    return std::pair(peak_fe / peak_ref, ab / std::sqrt(aa * bb));
+  };
+  AxisymmetricMeshSpec spec;
+  spec.radius_m = spec.depth_m = 14.0;
+  spec.element_size_m = 0.125;
+  spec.load_radius_m = 0.5;
+  const AxisymmetricTimeResponse fe =
+      axisymmetric_time_response(axisymmetric_model(spec, profile), force, dt_force, {2.0, 8.0}, t_end);
+  for (std::size_t j = 0; j < 2; ++j) {
+    const auto [peak, correlation] = compare(fe, j);
+    std::printf("axisymmetric, r = %s m: peak ratio %.4f, correlation %.4f (dt %.3g s)\n", j == 0 ? "2" : "8",
+                peak, correlation, fe.time_step_s);
+    EXPECT_NEAR(peak, 1.0, 0.05);
+    EXPECT_GE(correlation, 0.98);
+  }
+  spec.radius_m = spec.depth_m = 10.0;
+  AxisymmetricModel free = axisymmetric_model(spec, profile);
+  free.damping_n_s_per_m_per_rad.setZero();
+  const auto [peak, correlation] =
+      compare(axisymmetric_time_response(free, force, dt_force, {2.0, 8.0}, t_end), 1);
+  std::printf("control, 10 m without dashpots, r = 8 m: peak ratio %.4f, correlation %.4f\n", peak,
+              correlation);
+  EXPECT_TRUE(std::abs(peak - 1.0) > 0.05 || correlation < 0.98);
+}
+
+}  // namespace
+}  // namespace railvib::soil
