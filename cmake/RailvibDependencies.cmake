@@ -22,3 +22,11 @@ if(RAILVIB_BUILD_BENCHMARKS)
 endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+# UMFPACK (SuiteSparse, Debian's libsuitesparse-dev ships no CMake or pkg-config file for it):
+# the sparse complex LU of the axisymmetric frequency domain, through Eigen's UmfPackSupport.
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+add_library(railvib_umfpack INTERFACE)
+target_include_directories(railvib_umfpack SYSTEM INTERFACE "${UMFPACK_INCLUDE_DIR}")
+target_link_libraries(railvib_umfpack INTERFACE "${UMFPACK_LIBRARY}")
+add_library(UMFPACK::UMFPACK ALIAS railvib_umfpack)

@@ -13,4 +13,4 @@ railvib_add_library(soil
     src/volume_locator.cpp
     src/vtu_output.cpp
   PUBLIC_LIBS railvib::common Eigen3::Eigen
-  PRIVATE_LIBS OpenMP::OpenMP_CXX fmt::fmt)
+  PRIVATE_LIBS OpenMP::OpenMP_CXX fmt::fmt UMFPACK::UMFPACK)

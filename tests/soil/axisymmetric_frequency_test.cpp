@@ -66,6 +66,52 @@ TEST(AxisymmetricFrequency, DampedSoilMatchesTheHalfspaceFrom5To100Hz) {
   EXPECT_GT(worst_control, 0.05);
 }
 
+TEST(AxisymmetricFrequency, ThePapersSoilWithAMatchedLayerMatchesTheHalfspaceFrom5To100Hz) {
+  // The case: the paper's β = 0.0002, domains of T_d = max(3 λ_R, 10 m) with 12 elements
+  // per λ_R, |u_z| at 8 m within 5 % of the halfspace from 5 to 100 Hz. The dashpot border alone
+  // cannot do it at this damping (the control, below: 0.75–1.24; docs/theory.md explains why);
+  // a perfectly matched layer of 1 λ_R around the domain (σ₀ for R₀ = 1e-4) does. Measured:
+  // within 3.8 % (the largest errors at 90–100 Hz, where 8 m is 3.4 λ_R and the mesh's phase
+  // error tells; with 20 elements per λ_R 1.3 % on domains of 1.5 λ_R).
+  auto profile = test::homogeneous();
+  profile[0].damping_ratio = 0.0002;
+  halfspace::SurfaceLoad disc;
+  disc.shape = halfspace::SurfaceLoad::Shape::disc;
+  disc.radius_m = 0.5;
+  std::vector<double> frequencies;
+  for (double f = 5.0; f <= 100.0 + 1e-9; f += 5.0) frequencies.push_back(f);
+  std::vector<halfspace::ComplexFrequency> omegas;
+  for (double f : frequencies) omegas.emplace_back(2.0 * std::numbers::pi * f, 0.0);
+  const auto reference =
+      halfspace::frequency_sweep(profile, omegas, disc, {Eigen::Vector2d(8.0, 0.0)}, {true, false, false});
+  auto mesh = [&](double f, bool matched_layer) {
+    const double rayleigh = 0.9274 * profile[0].shear_wave_speed_m_per_s() / f;
+    AxisymmetricMeshSpec spec;
+    spec.radius_m = spec.depth_m = std::max(3.0 * rayleigh, 10.0);
+    spec.element_size_m = std::min(rayleigh / 12.0, 1.0);
+    spec.load_radius_m = 0.5;
+    spec.pml_thickness_m = matched_layer ? rayleigh : 0.0;
+    return spec;
+  };
+  const auto with_pml =
+      axisymmetric_frequency_sweep(profile, frequencies, [&](double f) { return mesh(f, true); }, {8.0});
+  const auto dashpots_only =
+      axisymmetric_frequency_sweep(profile, frequencies, [&](double f) { return mesh(f, false); }, {8.0});
+  double worst = 0.0, worst_dashpots = 0.0;
+  for (std::size_t k = 0; k < frequencies.size(); ++k) {
+    const double exact = std::abs(reference[k][0](2, 2));
+    const double ratio = std::abs(with_pml[k][0]) / exact, control = std::abs(dashpots_only[k][0]) / exact;
+    worst = std::max(worst, std::abs(ratio - 1.0));
+    worst_dashpots = std::max(worst_dashpots, std::abs(control - 1.0));
+    std::printf("%5.1f Hz: |u_z| FE / halfspace %.4f with the matched layer, %.4f with dashpots only\n",
+                frequencies[k], ratio, control);
+  }
+  std::printf("worst |u_z| error 5–100 Hz: %.4f with the matched layer, %.4f with dashpots only\n", worst,
+              worst_dashpots);
+  EXPECT_LT(worst, 0.05);
+  EXPECT_GT(worst_dashpots, 0.1);
+}
+
 TEST(AxisymmetricTime, DiscPulseMatchesTheHalfspaceReferenceAt2And8m) {
   // The Lamb problem of the 3D tests in the axisymmetric model: a 30 ms Hann pulse of 10 kN on
   // the 0.5 m disc, a 14 m square of 0.125 m elements with dashpots, no damping; the vertical

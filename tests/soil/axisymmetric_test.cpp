@@ -87,5 +87,28 @@ TEST(AxisymmetricModel, UniformStrainPatchHasNoInteriorForcesAndTheLoadTotalsOne
   EXPECT_NEAR(2.0 * std::numbers::pi * mass / (1600.0 * std::numbers::pi * 9.0 * 2.0), 1.0, 1e-12);
 }
 
+TEST(AxisymmetricModel, AMatchedLayerWithoutStretchingIsThePlainExtension) {
+  // σ₀ = 0 (R₀ = 1) turns the matched layer into ordinary soil: a 6 m domain with a 2 m layer
+  // must answer as the plain 8 m domain on the same nodes; with stretching (R₀ = 1e-4) it must
+  // not (the control).
+  const auto profile = test::homogeneous();
+  AxisymmetricMeshSpec plain;
+  plain.radius_m = plain.depth_m = 8.0;
+  plain.element_size_m = 0.25;
+  AxisymmetricMeshSpec layered = plain;
+  layered.radius_m = layered.depth_m = 6.0;
+  layered.pml_thickness_m = 2.0;
+  layered.pml_reflection = 1.0;
+  const double omega = 2.0 * std::numbers::pi * 40.0;
+  const auto a = axisymmetric_vertical_flexibility(axisymmetric_model(plain, profile), profile, omega, {3.0});
+  const auto b =
+      axisymmetric_vertical_flexibility(axisymmetric_model(layered, profile), profile, omega, {3.0});
+  EXPECT_LT(std::abs(a[0] - b[0]), 1e-10 * std::abs(a[0]));
+  layered.pml_reflection = 1e-4;
+  const auto c =
+      axisymmetric_vertical_flexibility(axisymmetric_model(layered, profile), profile, omega, {3.0});
+  EXPECT_GT(std::abs(a[0] - c[0]), 1e-3 * std::abs(a[0]));
+}
+
 }  // namespace
 }  // namespace railvib::soil

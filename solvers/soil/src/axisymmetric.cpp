@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/SparseLU>
+#include <Eigen/UmfPackSupport>
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -52,14 +52,20 @@ AxisymmetricMesh axisymmetric_mesh(const AxisymmetricMeshSpec& spec, const std::
   require(spec.load_radius_m > 0.0 && spec.load_radius_m < spec.radius_m, "load_radius_m", spec.load_radius_m,
           "must lie in (0, radius_m)");
   if (profile.empty()) throw InvalidInput("axisymmetric mesh: the soil profile has no layer");
+  require(spec.pml_thickness_m >= 0.0, "pml_thickness_m", spec.pml_thickness_m, "must be >= 0");
+  const double pml = spec.pml_thickness_m;
+  // Grid lines at every interface inside the mesh, and at the PML's inner faces.
   std::vector<double> interfaces;
   double depth = 0.0;
   for (std::size_t l = 0; l + 1 < profile.size(); ++l) {
     depth += profile[l].thickness_m;
-    if (depth < spec.depth_m) interfaces.push_back(depth);
+    if (depth < spec.depth_m + pml) interfaces.push_back(depth);
   }
-  const std::vector<double> rs = lines_through(spec.radius_m, spec.element_size_m, {spec.load_radius_m});
-  const std::vector<double> depths = lines_through(spec.depth_m, spec.element_size_m, interfaces);
+  if (pml > 0.0) interfaces.push_back(spec.depth_m);
+  std::vector<double> radial_breaks{spec.load_radius_m};
+  if (pml > 0.0) radial_breaks.push_back(spec.radius_m);
+  const std::vector<double> rs = lines_through(spec.radius_m + pml, spec.element_size_m, radial_breaks);
+  const std::vector<double> depths = lines_through(spec.depth_m + pml, spec.element_size_m, interfaces);
 
   AxisymmetricMesh mesh;
   const auto nr = static_cast<std::int32_t>(rs.size()), nz = static_cast<std::int32_t>(depths.size());
@@ -147,14 +153,28 @@ AxisymmetricModel axisymmetric_model(const AxisymmetricMeshSpec& spec,
                                      const std::vector<SoilLayer>& profile) {
   AxisymmetricModel model;
   model.mesh = axisymmetric_mesh(spec, profile);
+  model.spec = spec;
   const AxisymmetricMesh& mesh = model.mesh;
   const auto dofs = static_cast<Eigen::Index>(2 * mesh.nodes.size());
   const auto layers = elasticities(profile);
+  if (spec.pml_thickness_m > 0.0) {
+    double fastest = 0.0;
+    for (const SoilLayer& l : profile) fastest = std::max(fastest, l.compression_wave_speed_m_per_s());
+    model.pml_sigma0_per_s =
+        3.0 * fastest * std::log(1.0 / spec.pml_reflection) / (2.0 * spec.pml_thickness_m);
+  }
   std::vector<std::vector<Eigen::Triplet<double>>> triplets(profile.size());
   model.mass_kg_per_rad = Eigen::VectorXd::Zero(dofs);
   for (std::size_t e = 0; e < mesh.elements.size(); ++e) {
     std::array<Eigen::Vector2d, 4> x;
     for (std::size_t a = 0; a < 4; ++a) x[a] = mesh.nodes[static_cast<std::size_t>(mesh.elements[e][a])];
+    if (spec.pml_thickness_m > 0.0) {
+      const Eigen::Vector2d centre = 0.25 * (x[0] + x[1] + x[2] + x[3]);
+      if (centre.x() > spec.radius_m || -centre.y() > spec.depth_m) {
+        model.pml_elements.push_back(static_cast<std::int32_t>(e));
+        continue;
+      }
+    }
     const auto layer = static_cast<std::size_t>(mesh.element_layer[e]);
     const AxisymmetricStiffness k = axisymmetric_quad4_stiffness(x, layers[layer]);
     const auto volumes = axisymmetric_quad4_ring_volumes(x);
@@ -220,11 +240,72 @@ AxisymmetricModel axisymmetric_model(const AxisymmetricMeshSpec& spec,
   return model;
 }
 
+namespace {
+
+using Complex = std::complex<double>;
+
+/// The PML stretch along one coordinate x measured beyond the layer's inner face (x > 0):
+/// s = 1 − iσ/ω with σ = σ₀ (x/L)², and the stretched offset x̃ − x = −(i/ω) σ₀ L (x/L)³ / 3.
+struct Stretch {
+  Complex factor{1.0, 0.0}, offset{0.0, 0.0};
+};
+
+Stretch stretch(double beyond_m, double thickness_m, double sigma0, double omega) {
+  if (beyond_m <= 0.0) return {};
+  const double x = beyond_m / thickness_m;
+  return {Complex(1.0, -sigma0 * x * x / omega),
+          Complex(0.0, -sigma0 * thickness_m * x * x * x / (3.0 * omega))};
+}
+
+/// K_e and the lumped mass of a PML element at ω (complex; per radian): in the stretched
+/// coordinates ∂/∂r → (1/s_r) ∂/∂r, ∂/∂z → (1/s_z) ∂/∂z, ε_θθ = u_r/r̃, dV = r̃ s_r s_z dr dz.
+void pml_element(const std::array<Eigen::Vector2d, 4>& x, const Elasticity& m, Complex modulus_factor,
+                 const AxisymmetricMeshSpec& spec, double sigma0, double omega,
+                 Eigen::Matrix<Complex, 8, 8>& k, Eigen::Matrix<Complex, 4, 1>& mass) {
+  Eigen::Matrix4d d = Eigen::Matrix4d::Zero();
+  d.topLeftCorner<3, 3>().setConstant(m.lambda_pa);
+  for (int i = 0; i < 3; ++i) d(i, i) += 2.0 * m.mu_pa;
+  d(3, 3) = m.mu_pa;
+  const Eigen::Matrix4cd dc = modulus_factor * d.cast<Complex>();
+  k.setZero();
+  mass.setZero();
+  for (double s : {-kGauss, kGauss}) {
+    for (double t : {-kGauss, kGauss}) {
+      Eigen::Vector4d n;
+      Eigen::Matrix<double, 4, 2> dn;
+      quad4_shape(s, t, n, dn);
+      Eigen::Matrix2d j = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d p = Eigen::Vector2d::Zero();
+      for (int a = 0; a < 4; ++a) {
+        j += x[static_cast<std::size_t>(a)] * dn.row(a);
+        p += n[a] * x[static_cast<std::size_t>(a)];
+      }
+      const double det = j.determinant();
+      const Eigen::Matrix<double, 4, 2> grad = dn * j.inverse();
+      const Stretch sr = stretch(p.x() - spec.radius_m, spec.pml_thickness_m, sigma0, omega);
+      const Stretch sz = stretch(-p.y() - spec.depth_m, spec.pml_thickness_m, sigma0, omega);
+      const Complex r_tilde = p.x() + sr.offset;
+      Eigen::Matrix<Complex, 4, 8> b = Eigen::Matrix<Complex, 4, 8>::Zero();
+      for (int a = 0; a < 4; ++a) {
+        b(0, 2 * a) = grad(a, 0) / sr.factor;
+        b(1, 2 * a + 1) = grad(a, 1) / sz.factor;
+        b(2, 2 * a) = n[a] / r_tilde;
+        b(3, 2 * a) = grad(a, 1) / sz.factor;
+        b(3, 2 * a + 1) = grad(a, 0) / sr.factor;
+      }
+      const Complex volume = r_tilde * sr.factor * sz.factor * det;
+      k.noalias() += b.transpose() * dc * b * volume;
+      for (int a = 0; a < 4; ++a) mass[a] += m.density_kg_per_m3 * n[a] * volume;
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<std::complex<double>> axisymmetric_vertical_flexibility(const AxisymmetricModel& model,
                                                                     const std::vector<SoilLayer>& profile,
                                                                     double omega,
                                                                     const std::vector<double>& receivers_m) {
-  using Complex = std::complex<double>;
   RAILVIB_VERIFY(omega > 0.0, "angular frequency must be > 0");
   const Eigen::Index dofs = model.mass_kg_per_rad.size();
   Eigen::SparseMatrix<Complex> a(dofs, dofs);
@@ -235,6 +316,27 @@ std::vector<std::complex<double>> axisymmetric_vertical_flexibility(const Axisym
   for (Eigen::Index i = 0; i < dofs; ++i) {
     diagonal.emplace_back(
         i, i, Complex(-omega * omega * model.mass_kg_per_rad[i], omega * model.damping_n_s_per_m_per_rad[i]));
+  }
+  // The PML elements at this ω: complex stiffness and lumped mass.
+  const auto layers = elasticities(profile);
+  for (const std::int32_t e : model.pml_elements) {
+    const auto& nodes = model.mesh.elements[static_cast<std::size_t>(e)];
+    std::array<Eigen::Vector2d, 4> x;
+    for (std::size_t i = 0; i < 4; ++i) x[i] = model.mesh.nodes[static_cast<std::size_t>(nodes[i])];
+    const auto layer = static_cast<std::size_t>(model.mesh.element_layer[static_cast<std::size_t>(e)]);
+    Eigen::Matrix<Complex, 8, 8> k;
+    Eigen::Matrix<Complex, 4, 1> mass;
+    pml_element(x, layers[layer], Complex(1.0, 2.0 * profile[layer].damping_ratio), model.spec,
+                model.pml_sigma0_per_s, omega, k, mass);
+    for (int p = 0; p < 4; ++p) {
+      const Eigen::Index np = nodes[static_cast<std::size_t>(p)];
+      for (int c = 0; c < 2; ++c) diagonal.emplace_back(2 * np + c, 2 * np + c, -omega * omega * mass[p]);
+      for (int q = 0; q < 4; ++q) {
+        const Eigen::Index nq = nodes[static_cast<std::size_t>(q)];
+        for (int i = 0; i < 2; ++i)
+          for (int j = 0; j < 2; ++j) diagonal.emplace_back(2 * np + i, 2 * nq + j, k(2 * p + i, 2 * q + j));
+      }
+    }
   }
   Eigen::SparseMatrix<Complex> dynamic(dofs, dofs);
   dynamic.setFromTriplets(diagonal.begin(), diagonal.end());
@@ -251,7 +353,7 @@ std::vector<std::complex<double>> axisymmetric_vertical_flexibility(const Axisym
     f[d] = 0.0;
   }
   a.makeCompressed();
-  Eigen::SparseLU<Eigen::SparseMatrix<Complex>> lu;
+  Eigen::UmfPackLU<Eigen::SparseMatrix<Complex>> lu;  // UMFPACK (SuiteSparse)
   lu.compute(a);
   if (lu.info() != Eigen::Success) {
     throw NumericalError(
@@ -304,6 +406,9 @@ AxisymmetricTimeResponse axisymmetric_time_response(const AxisymmetricModel& mod
                                                     double time_step_factor) {
   RAILVIB_VERIFY(force_dt_s > 0.0 && force_n.size() >= 2, "force history needs two samples or more");
   RAILVIB_VERIFY(time_step_factor > 0.0 && time_step_factor < 1.0, "time-step factor must lie in (0, 1)");
+  if (!model.pml_elements.empty()) {
+    throw InvalidInput("axisymmetric time response: pml_thickness_m > 0 is for the frequency domain only");
+  }
   Eigen::SparseMatrix<double> k = model.stiffness_per_layer.front();
   for (std::size_t l = 1; l < model.stiffness_per_layer.size(); ++l) k += model.stiffness_per_layer[l];
   const Eigen::VectorXd& m = model.mass_kg_per_rad;
@@ -312,7 +417,7 @@ AxisymmetricTimeResponse axisymmetric_time_response(const AxisymmetricModel& mod
   // ω_max² by power iteration on M⁻¹K from an alternating start (rich in the highest modes).
   Eigen::VectorXd x(n);
   for (Eigen::Index i = 0; i < n; ++i)
-    x[i] = ((i / 2) % 2 == 0 ? 1.0 : -1.0) * (1.0 + 0.1 * std::sin(1.3 * i));
+    x[i] = ((i / 2) % 2 == 0 ? 1.0 : -1.0) * (1.0 + 0.1 * std::sin(1.3 * static_cast<double>(i)));
   double lambda = 0.0;
   for (int it = 0; it < 200; ++it) {
     x /= x.norm();
@@ -350,7 +455,8 @@ AxisymmetricTimeResponse axisymmetric_time_response(const AxisymmetricModel& mod
   for (double t = 0.0; t < duration_s; t += dt) {
     const double s = std::clamp(t / force_dt_s, 0.0, static_cast<double>(force_n.size() - 1));
     const auto i = std::min(static_cast<std::size_t>(s), force_n.size() - 2);
-    const double force = t > record ? 0.0 : (1.0 - (s - i)) * force_n[i] + (s - i) * force_n[i + 1];
+    const double w = s - static_cast<double>(i);
+    const double force = t > record ? 0.0 : (1.0 - w) * force_n[i] + w * force_n[i + 1];
     f.noalias() = force * model.load_n_per_rad - k * u;
     for (Eigen::Index d = 0; d < n; ++d)
       v[d] = fixed[static_cast<std::size_t>(d)] ? 0.0 : keep[d] * v[d] + gain[d] * f[d];

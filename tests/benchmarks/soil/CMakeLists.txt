@@ -8,3 +8,8 @@ endif()
 add_executable(soil_benchmark soil_benchmark.cpp)
 target_link_libraries(soil_benchmark PRIVATE railvib::soil benchmark::benchmark OpenMP::OpenMP_CXX)
 railvib_set_warnings(soil_benchmark)
+
+# The axisymmetric model: one frequency and one time-domain run against the DOF count.
+add_executable(axisymmetric_benchmark axisymmetric_benchmark.cpp)
+target_link_libraries(axisymmetric_benchmark PRIVATE railvib::soil benchmark::benchmark)
+railvib_set_warnings(axisymmetric_benchmark)

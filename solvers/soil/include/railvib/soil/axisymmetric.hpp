@@ -1,7 +1,7 @@
 // The axisymmetric soil model of the paper's validation study (Kouroussis et al. 2009, Fig. 4):
 // a vertical circular surface load on a layered soil, in the (r, z) half-plane, with 4-node
 // elements and Lysmer–Kuhlemeyer dashpots on the truncation border, solved in the frequency
-// domain (one sparse complex solve per frequency) and in the time domain (explicit central
+// domain (one sparse complex LU per frequency, UMFPACK) and in the time domain (explicit central
 // differences).
 //
 // Unknowns (u_r, u_z) per node, z up, the axis r = 0 carrying u_r = 0. Strains of the torsionless
@@ -15,7 +15,9 @@
 // total 2π Σ F_a is 1 N.
 //
 // Hysteretic damping enters the frequency domain as complex moduli, K* = Σ_layers (1 + 2iβ) K_l
-// (the halfspace reference's convention).
+// (the halfspace reference's convention). In the frequency domain an optional perfectly matched
+// layer surrounds the domain (AxisymmetricMeshSpec::pml_thickness_m): at low damping the dashpots
+// alone leave a steady-state error that no domain size removes (docs/theory.md).
 #pragma once
 
 #include <Eigen/Dense>
@@ -53,6 +55,12 @@ struct AxisymmetricMeshSpec {
   double depth_m = 20.0;   ///< D
   double element_size_m = 0.25;
   double load_radius_m = 0.5;
+  /// A perfectly matched layer of this thickness outside r = R and below z = −D (frequency
+  /// domain only; 0: none): complex coordinate stretching s = 1 − iσ(x)/ω with the quadratic
+  /// profile σ = σ₀ (x/L)², σ₀ = 3 c_P,max ln(1/R₀)/(2L), R₀ = `pml_reflection`, the plane-wave
+  /// reflection of the continuous layer at normal incidence. Dashpots stay on its outer border.
+  double pml_thickness_m = 0.0;
+  double pml_reflection = 1e-4;
 };
 
 [[nodiscard]] AxisymmetricMesh axisymmetric_mesh(const AxisymmetricMeshSpec& spec,
@@ -72,9 +80,14 @@ using AxisymmetricStiffness = Eigen::Matrix<double, 8, 8>;
 /// (diagonal, per DOF), the load vector of 1 N on the disc, and the DOFs held at zero.
 struct AxisymmetricModel {
   AxisymmetricMesh mesh;
-  std::vector<Eigen::SparseMatrix<double>> stiffness_per_layer;  ///< Σ = K
+  AxisymmetricMeshSpec spec;
+  /// Σ = K of the elements outside the PML (all of them without one).
+  std::vector<Eigen::SparseMatrix<double>> stiffness_per_layer;
+  /// Lumped mass of the elements outside the PML; dashpots; the disc load.
   Eigen::VectorXd mass_kg_per_rad, damping_n_s_per_m_per_rad, load_n_per_rad;
-  std::vector<Eigen::Index> fixed_dofs;  ///< u_r on the axis
+  std::vector<Eigen::Index> fixed_dofs;    ///< u_r on the axis
+  std::vector<std::int32_t> pml_elements;  ///< assembled at each frequency (they depend on ω)
+  double pml_sigma0_per_s = 0.0;           ///< σ₀
 };
 
 [[nodiscard]] AxisymmetricModel axisymmetric_model(const AxisymmetricMeshSpec& spec,
