@@ -164,6 +164,39 @@ TEST(AxisymmetricTime, DiscPulseMatchesTheHalfspaceReferenceAt2And8m) {
     EXPECT_NEAR(peak, 1.0, 0.05);
     EXPECT_GE(correlation, 0.98);
   }
+  // The spectrum of the response, |V(f)| = |Σ v(t) e^{−iωt} Δt| over the window, against the
+  // reference's where the pulse has energy (|V_ref| above 10 % of its largest, 2–60 Hz): within
+  // 5 % at 8 m.
+  {
+    const auto& ref = reference.velocity_m_per_s[1][2];
+    std::vector<double> sampled;
+    for (std::size_t i = 0; i < ref.size() && static_cast<double>(i) * dt_force <= t_end - 1e-3; ++i) {
+      const double t = static_cast<double>(i) * dt_force;
+      std::size_t k = 0;
+      while (k + 1 < fe.time_s.size() && fe.time_s[k + 1] < t) ++k;
+      const double w = std::clamp((t - fe.time_s[k]) / (fe.time_s[k + 1] - fe.time_s[k]), 0.0, 1.0);
+      sampled.push_back(t < fe.time_s.front()
+                            ? 0.0
+                            : (1.0 - w) * fe.velocity_m_per_s[1][k] + w * fe.velocity_m_per_s[1][k + 1]);
+    }
+    auto spectrum = [&](const std::vector<double>& v, double f) {
+      std::complex<double> sum = 0.0;
+      for (std::size_t i = 0; i < sampled.size(); ++i)
+        sum += v[i] * std::exp(std::complex<double>(
+                          0.0, -2.0 * std::numbers::pi * f * static_cast<double>(i) * dt_force));
+      return std::abs(sum) * dt_force;
+    };
+    double largest = 0.0;
+    for (double f = 2.0; f <= 60.0; f += 2.0) largest = std::max(largest, spectrum(ref, f));
+    double worst = 0.0;
+    for (double f = 2.0; f <= 60.0; f += 2.0) {
+      const double exact = spectrum(ref, f);
+      if (exact >= 0.1 * largest) worst = std::max(worst, std::abs(spectrum(sampled, f) / exact - 1.0));
+    }
+    std::printf("axisymmetric spectrum at 8 m, 2–60 Hz where the pulse has energy: worst |V| error %.4f\n",
+                worst);
+    EXPECT_LT(worst, 0.05);
+  }
   spec.radius_m = spec.depth_m = 10.0;
   AxisymmetricModel free = axisymmetric_model(spec, profile);
   free.damping_n_s_per_m_per_rad.setZero();

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "railvib/halfspace/site_response.hpp"
+#include "railvib/soil/axisymmetric.hpp"
 #include "railvib/soil/explicit_dynamics.hpp"
 #include "railvib/soil/hemisphere_mesh.hpp"
 #include "railvib/soil/infinite_elements.hpp"
@@ -459,6 +460,60 @@ TEST(SoilBoundary, ReflectionOfTheHalfSpheresBorderOverAllItsEchoes) {
   EXPECT_LT(dashpots_db, -12.0);
   EXPECT_LT(ie_db, -12.0);
   EXPECT_GT(free_db, -8.0);
+}
+
+TEST(SoilLamb, AxisymmetricAnd3dModelsAgreeOnTheSameCase) {
+  // The same homogeneous case (0.5 m disc, 30 ms pulse, 0.08 s) in the 3D half-sphere (quarter,
+  // R = 14 m, h = 0.25 m) and in the axisymmetric model (14 m square, h = 0.125 m): the vertical
+  // velocity at 2 m and 8 m of one against the other, without the halfspace in between. Issue
+  // 5's bound: peak within 3 %; correlation >= 0.99. Control: the axisymmetric model of a soil
+  // 10 % stiffer misses at 8 m.
+  const auto profile = test::homogeneous();
+  HemisphereMeshSpec sphere;
+  sphere.radius_m = 14.0;
+  sphere.element_size_m = 0.25;
+  sphere.core_half_size_m = 1e9;
+  sphere.symmetric_x = sphere.symmetric_y = true;
+  const double t_end = 0.08, pulse = 0.03, dt_force = 2.5e-4;
+  const LambRun three_d =
+      run_lamb(profile, hemisphere_mesh(sphere, profile), {2.0, 8.0}, pulse, t_end, true, false);
+  std::vector<double> force;
+  for (double t = 0.0; t <= t_end + 1e-12; t += dt_force)
+    force.push_back(t < pulse ? 1e4 * std::pow(std::sin(std::numbers::pi * t / pulse), 2) : 0.0);
+  AxisymmetricMeshSpec ring;
+  ring.radius_m = ring.depth_m = 14.0;
+  ring.element_size_m = 0.125;
+  ring.load_radius_m = 0.5;
+  auto axisymmetric = [&](const std::vector<SoilLayer>& soil) {
+    return axisymmetric_time_response(axisymmetric_model(ring, soil), force, dt_force, {2.0, 8.0}, t_end);
+  };
+  const AxisymmetricTimeResponse rings = axisymmetric(profile);
+  // One against the other on the axisymmetric run's samples (the 3D run linear between its own).
+  auto agreement = [&](const AxisymmetricTimeResponse& a, std::size_t j) {
+    std::vector<double> sampled;
+    for (double t = 0.0; t <= t_end - 1e-3; t += dt_force) {
+      std::size_t i = 0;
+      while (i + 1 < a.time_s.size() && a.time_s[i + 1] < t) ++i;
+      const double w = std::clamp((t - a.time_s[i]) / (a.time_s[i + 1] - a.time_s[i]), 0.0, 1.0);
+      sampled.push_back(t < a.time_s.front()
+                            ? 0.0
+                            : (1.0 - w) * a.velocity_m_per_s[j][i] + w * a.velocity_m_per_s[j][i + 1]);
+    }
+    return compare(three_d.times, three_d.fe[j], sampled, dt_force, t_end - 1e-3);
+  };
+  for (std::size_t j = 0; j < 2; ++j) {
+    const Comparison c = agreement(rings, j);
+    std::printf("3D / axisymmetric at %s m: peak ratio %.4f, correlation %.4f\n", j == 0 ? "2" : "8",
+                c.peak_ratio, c.correlation);
+    EXPECT_NEAR(c.peak_ratio, 1.0, 0.03);
+    EXPECT_GE(c.correlation, 0.99);
+  }
+  auto stiffer = profile;
+  stiffer[0].youngs_modulus_pa *= 1.1;
+  const Comparison control = agreement(axisymmetric(stiffer), 1);
+  std::printf("3D / axisymmetric of a 10 %% stiffer soil at 8 m: peak ratio %.4f, correlation %.4f\n",
+              control.peak_ratio, control.correlation);
+  EXPECT_TRUE(std::abs(control.peak_ratio - 1.0) > 0.03 || control.correlation < 0.99);
 }
 
 }  // namespace
