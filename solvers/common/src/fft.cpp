@@ -22,13 +22,20 @@ Spectrum real_fourier_transform(const std::vector<double>& samples, double dt_s,
   std::unique_ptr<double, decltype(&fftw_free)> in_owner(in, fftw_free);
   std::unique_ptr<fftw_complex, decltype(&fftw_free)> out_owner(out, fftw_free);
   if (!in || !out) throw std::bad_alloc();
-  // FFTW_ESTIMATE plans do not touch the input; plan creation is not thread-safe in FFTW 3.
-  fftw_plan plan = fftw_plan_dft_r2c_1d(static_cast<int>(n), in, out, FFTW_ESTIMATE);
+  // FFTW_ESTIMATE plans do not touch the input; the planner runs under the suite's lock.
+  fftw_plan plan = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    plan = fftw_plan_dft_r2c_1d(static_cast<int>(n), in, out, FFTW_ESTIMATE);
+  }
   if (!plan) throw std::runtime_error("fftw_plan_dft_r2c_1d failed");
   std::fill(in, in + n, 0.0);
   std::copy(samples.begin(), samples.end(), in);
   fftw_execute(plan);
-  fftw_destroy_plan(plan);
+  {
+    const std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    fftw_destroy_plan(plan);
+  }
   s.frequency_hz.resize(bins);
   s.value.resize(bins);
   for (std::size_t k = 0; k < bins; ++k) {
@@ -36,6 +43,11 @@ Spectrum real_fourier_transform(const std::vector<double>& samples, double dt_s,
     s.value[k] = dt_s * std::complex<double>(out[k][0], out[k][1]);  // FFTW is unnormalised
   }
   return s;
+}
+
+std::mutex& fftw_planner_mutex() {
+  static std::mutex mutex;
+  return mutex;
 }
 
 std::vector<double> low_pass_filtered(const std::vector<double>& samples, double dt_s, double cutoff_hz,
@@ -54,9 +66,21 @@ std::vector<double> low_pass_filtered(const std::vector<double>& samples, double
   std::unique_ptr<double, decltype(&fftw_free)> in_owner(in, fftw_free);
   std::unique_ptr<fftw_complex, decltype(&fftw_free)> out_owner(out, fftw_free);
   if (!in || !out) throw std::bad_alloc();
-  fftw_plan forward = fftw_plan_dft_r2c_1d(static_cast<int>(n), in, out, FFTW_ESTIMATE);
-  fftw_plan backward = fftw_plan_dft_c2r_1d(static_cast<int>(n), out, in, FFTW_ESTIMATE);
-  if (!forward || !backward) throw std::runtime_error("fftw plan creation failed");
+  fftw_plan forward = nullptr, backward = nullptr;
+  auto destroy = [&] {
+    const std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    if (forward) fftw_destroy_plan(forward);
+    if (backward) fftw_destroy_plan(backward);
+  };
+  {
+    const std::lock_guard<std::mutex> lock(fftw_planner_mutex());
+    forward = fftw_plan_dft_r2c_1d(static_cast<int>(n), in, out, FFTW_ESTIMATE);
+    backward = fftw_plan_dft_c2r_1d(static_cast<int>(n), out, in, FFTW_ESTIMATE);
+  }
+  if (!forward || !backward) {
+    destroy();
+    throw std::runtime_error("fftw plan creation failed");
+  }
   for (std::size_t i = 0; i < m; ++i) in[i] = samples[i];
   for (std::size_t i = m; i < n; ++i) in[i] = samples[n - i];
   fftw_execute(forward);
@@ -74,8 +98,7 @@ std::vector<double> low_pass_filtered(const std::vector<double>& samples, double
     out[k][1] *= w;
   }
   fftw_execute(backward);
-  fftw_destroy_plan(forward);
-  fftw_destroy_plan(backward);
+  destroy();
   return std::vector<double>(in, in + m);
 }
 

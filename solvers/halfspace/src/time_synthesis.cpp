@@ -12,6 +12,7 @@
 #include <string>
 
 #include "railvib/common/errors.hpp"
+#include "railvib/common/fft.hpp"
 
 namespace railvib::halfspace {
 
@@ -30,12 +31,6 @@ struct FftwPlans {
 namespace {
 
 using Complex = std::complex<double>;
-
-/// FFTW's planner (plan creation and destruction) is not thread-safe; this file plans under it.
-std::mutex& fftw_planner_mutex() {
-  static std::mutex mutex;
-  return mutex;
-}
 
 std::string format_value(double value) {
   char buffer[64];

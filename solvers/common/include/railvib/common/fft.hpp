@@ -3,6 +3,7 @@
 #pragma once
 
 #include <complex>
+#include <mutex>
 #include <vector>
 
 namespace railvib {
@@ -11,6 +12,10 @@ struct Spectrum {
   std::vector<double> frequency_hz;
   std::vector<std::complex<double>> value;  ///< X(f_k) [unit of x · s]
 };
+
+/// FFTW's planner (plan creation and destruction) is not thread-safe in FFTW 3: every plan of the
+/// suite is made and destroyed under this one lock (executing distinct plans is thread-safe).
+[[nodiscard]] std::mutex& fftw_planner_mutex();
 
 /// One-sided transform of a real signal sampled at Δt, zero-padded to `padded_length` samples
 /// (0: no padding); the frequencies run from 0 to the Nyquist frequency.
