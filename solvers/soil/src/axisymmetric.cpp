@@ -40,6 +40,37 @@ void quad4_shape(double s, double t, Eigen::Vector4d& n, Eigen::Matrix<double, 4
 
 constexpr double kGauss = 0.57735026918962576;  // 1/√3
 
+/// ∫ N_a r ds of the two nodes of the straight edge x0–x1 (two-point Gauss, exact: the
+/// integrand is quadratic along the edge).
+std::array<double, 2> edge_ring_integrals(const Eigen::Vector2d& x0, const Eigen::Vector2d& x1) {
+  const double length = (x1 - x0).norm();
+  std::array<double, 2> ring{};
+  for (double g : {-kGauss, kGauss}) {
+    const double r = 0.5 * (1 - g) * x0.x() + 0.5 * (1 + g) * x1.x();
+    ring[0] += 0.5 * (1 - g) * r * 0.5 * length;
+    ring[1] += 0.5 * (1 + g) * r * 0.5 * length;
+  }
+  return ring;
+}
+
+/// The two surface nodes around the distance r and the linear weight of the second.
+struct SurfacePoint {
+  std::size_t first = 0, second = 0;
+  double weight = 0.0;
+};
+
+SurfacePoint surface_point(const AxisymmetricMesh& mesh, double r) {
+  std::size_t i = 0;
+  while (i + 2 < mesh.surface_nodes.size() &&
+         mesh.nodes[static_cast<std::size_t>(mesh.surface_nodes[i + 1])].x() < r)
+    ++i;
+  SurfacePoint p{static_cast<std::size_t>(mesh.surface_nodes[i]),
+                 static_cast<std::size_t>(mesh.surface_nodes[i + 1]), 0.0};
+  p.weight = std::clamp((r - mesh.nodes[p.first].x()) / (mesh.nodes[p.second].x() - mesh.nodes[p.first].x()),
+                        0.0, 1.0);
+  return p;
+}
+
 }  // namespace
 
 AxisymmetricMesh axisymmetric_mesh(const AxisymmetricMeshSpec& spec, const std::vector<SoilLayer>& profile) {
@@ -202,13 +233,9 @@ AxisymmetricModel axisymmetric_model(const AxisymmetricMeshSpec& spec,
     const SoilLayer& s = profile[static_cast<std::size_t>(edge.layer)];
     const Eigen::Vector2d& x0 = mesh.nodes[static_cast<std::size_t>(edge.nodes[0])];
     const Eigen::Vector2d& x1 = mesh.nodes[static_cast<std::size_t>(edge.nodes[1])];
-    const double length = (x1 - x0).norm();
+    const std::array<double, 2> rings = edge_ring_integrals(x0, x1);  // ∫ N_a r ds
     for (int a = 0; a < 2; ++a) {
-      double ring = 0.0;  // ∫ N_a r ds
-      for (double g : {-kGauss, kGauss}) {
-        const double na = a == 0 ? 0.5 * (1 - g) : 0.5 * (1 + g);
-        ring += na * (0.5 * (1 - g) * x0.x() + 0.5 * (1 + g) * x1.x()) * 0.5 * length;
-      }
+      const double ring = rings[static_cast<std::size_t>(a)];
       const Eigen::Index d = 2 * edge.nodes[static_cast<std::size_t>(a)];
       const double normal = s.density_kg_per_m3 * s.compression_wave_speed_m_per_s() * ring;
       const double tangential = s.density_kg_per_m3 * s.shear_wave_speed_m_per_s() * ring;
@@ -224,13 +251,9 @@ AxisymmetricModel axisymmetric_model(const AxisymmetricMeshSpec& spec,
     const Eigen::Vector2d& x0 = mesh.nodes[static_cast<std::size_t>(mesh.surface_nodes[i])];
     const Eigen::Vector2d& x1 = mesh.nodes[static_cast<std::size_t>(mesh.surface_nodes[i + 1])];
     if (x1.x() > spec.load_radius_m * (1.0 + 1e-12)) break;  // a grid line sits at the load radius
-    const double length = x1.x() - x0.x();
+    const std::array<double, 2> rings = edge_ring_integrals(x0, x1);
     for (int a = 0; a < 2; ++a) {
-      double ring = 0.0;
-      for (double g : {-kGauss, kGauss}) {
-        const double na = a == 0 ? 0.5 * (1 - g) : 0.5 * (1 + g);
-        ring += na * (0.5 * (1 - g) * x0.x() + 0.5 * (1 + g) * x1.x()) * 0.5 * length;
-      }
+      const double ring = rings[static_cast<std::size_t>(a)];
       model.load_n_per_rad[2 * mesh.surface_nodes[i + static_cast<std::size_t>(a)] + 1] -= pressure * ring;
     }
   }
@@ -364,14 +387,9 @@ std::vector<std::complex<double>> axisymmetric_vertical_flexibility(const Axisym
   const AxisymmetricMesh& mesh = model.mesh;
   std::vector<Complex> out;
   for (double r : receivers_m) {
-    std::size_t i = 0;
-    while (i + 2 < mesh.surface_nodes.size() &&
-           mesh.nodes[static_cast<std::size_t>(mesh.surface_nodes[i + 1])].x() < r)
-      ++i;
-    const auto n0 = static_cast<std::size_t>(mesh.surface_nodes[i]),
-               n1 = static_cast<std::size_t>(mesh.surface_nodes[i + 1]);
-    const double w =
-        std::clamp((r - mesh.nodes[n0].x()) / (mesh.nodes[n1].x() - mesh.nodes[n0].x()), 0.0, 1.0);
+    const SurfacePoint p = surface_point(mesh, r);
+    const auto n0 = p.first, n1 = p.second;
+    const double w = p.weight;
     out.push_back(-((1.0 - w) * u[static_cast<Eigen::Index>(2 * n0 + 1)] +
                     w * u[static_cast<Eigen::Index>(2 * n1 + 1)]));
   }
@@ -433,15 +451,10 @@ AxisymmetricTimeResponse axisymmetric_time_response(const AxisymmetricModel& mod
   std::vector<std::pair<Eigen::Index, Eigen::Index>> pairs;
   std::vector<double> weights;
   for (double r : receivers_m) {
-    std::size_t i = 0;
-    while (i + 2 < mesh.surface_nodes.size() &&
-           mesh.nodes[static_cast<std::size_t>(mesh.surface_nodes[i + 1])].x() < r)
-      ++i;
-    const auto n0 = static_cast<std::size_t>(mesh.surface_nodes[i]),
-               n1 = static_cast<std::size_t>(mesh.surface_nodes[i + 1]);
-    pairs.emplace_back(static_cast<Eigen::Index>(2 * n0 + 1), static_cast<Eigen::Index>(2 * n1 + 1));
-    weights.push_back(
-        std::clamp((r - mesh.nodes[n0].x()) / (mesh.nodes[n1].x() - mesh.nodes[n0].x()), 0.0, 1.0));
+    const SurfacePoint p = surface_point(mesh, r);
+    pairs.emplace_back(static_cast<Eigen::Index>(2 * p.first + 1),
+                       static_cast<Eigen::Index>(2 * p.second + 1));
+    weights.push_back(p.weight);
   }
   std::vector<char> fixed(static_cast<std::size_t>(n), 0);
   for (auto d : model.fixed_dofs) fixed[static_cast<std::size_t>(d)] = 1;
