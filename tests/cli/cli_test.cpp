@@ -630,3 +630,54 @@ TEST(Cli, SoilRunsValidationLoadsOnTheHalfSphereAndOnAGmshMesh) {
 
 }  // namespace
 }  // namespace railvib
+
+namespace railvib {
+namespace {
+
+using namespace cli_test;  // NOLINT(google-build-using-namespace): the test helpers
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+/// A case with the paper's validation soil and a [domain_size] block of one frequency.
+std::string domain_size_case(const std::string& extra_key) {
+  return "[[soil.layers]]\nyoungs_modulus_pa = 250e6\npoisson_ratio = 0.3\ndensity_kg_per_m3 = 1500\n"
+         "damping_ratio = 0.0002\n\n[domain_size]\nfmin_hz = 40\nfmax_hz = 40\ntime_domain = false\n" +
+         extra_key;
+}
+
+TEST(Cli, ValidateDomainSizeWritesItsTablesAndABadKeyLeavesThemIntact) {
+  const fs::path dir = test::temporary_folder("cli_validate");
+  write_text(dir / "study.toml", domain_size_case(""));
+  const fs::path out = dir / "run";
+  const RunResult ok =
+      run("validate --case domain-size " + quoted(dir / "study.toml") + " --out " + quoted(out), dir);
+  ASSERT_EQ(ok.exit_code, kSuccess) << ok.err;
+  EXPECT_THAT(ok.out, AllOf(HasSubstr("matched_layer"), HasSubstr("the paper's claim"),
+                            HasSubstr("Time domain not run")));
+  const fs::path study = out / "domain_size";
+  for (const char* f : {"domain_size.json", "table_frequency.csv", "frequency_dashpots.csv",
+                        "frequency_infinite_elements.csv", "frequency_matched_layer.csv"})
+    EXPECT_TRUE(fs::exists(study / f)) << f;
+  const CsvTable rows = read_csv(study / "frequency_matched_layer.csv", {"frequency_hz", "magnitude_ratio"});
+  EXPECT_GT(rows.row_count(), 0u);
+  for (double ratio : rows.column("magnitude_ratio")) EXPECT_NEAR(ratio, 1.0, 0.05);
+  const std::string json = read_text(study / "domain_size.json");
+
+  // A misspelt key of [domain_size] is named with its file and line; the earlier tables stay.
+  write_text(dir / "bad.toml", domain_size_case("elements_per_wavelength = 12\n"));
+  const RunResult bad =
+      run("validate --case domain-size " + quoted(dir / "bad.toml") + " --out " + quoted(out), dir);
+  EXPECT_EQ(bad.exit_code, kBadInput);
+  EXPECT_THAT(bad.err, AllOf(HasSubstr("bad.toml"), HasSubstr("domain_size.elements_per_wavelength")));
+  write_text(dir / "coarse.toml", domain_size_case("elements_per_rayleigh_wavelength = 1\n"));
+  const RunResult coarse =
+      run("validate --case domain-size " + quoted(dir / "coarse.toml") + " --out " + quoted(out), dir);
+  EXPECT_EQ(coarse.exit_code, kBadInput);
+  EXPECT_THAT(coarse.err, AllOf(HasSubstr("elements_per_rayleigh_wavelength"), HasSubstr(">= 2")));
+  EXPECT_EQ(read_text(study / "domain_size.json"), json);
+  // An unknown study is bad usage.
+  EXPECT_EQ(run("validate --case no-such-study --out " + quoted(out), dir).exit_code, kBadInput);
+}
+
+}  // namespace
+}  // namespace railvib

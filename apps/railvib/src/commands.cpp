@@ -20,6 +20,7 @@
 #include "railvib/halfspace/site_response.hpp"
 #include "railvib/halfspace/surface_response.hpp"
 #include "railvib/soil/fe_simulation.hpp"
+#include "railvib/validation/domain_size_study.hpp"
 #include "railvib/vehicle_track/case_blocks.hpp"
 #include "railvib/vehicle_track/contact.hpp"
 #include "railvib/vehicle_track/receptance.hpp"
@@ -33,7 +34,7 @@ namespace vt = railvib::vehicle_track;
 namespace {
 
 /// Top-level blocks of the shared soil part of a case (read by `check`, skipped by `track`).
-constexpr const char* kSoilBlocks[] = {"soil", "receivers", "halfspace", "soil_fe"};
+constexpr const char* kSoilBlocks[] = {"soil", "receivers", "halfspace", "soil_fe", "domain_size"};
 
 CaseDocument load_case(const std::string& case_file) {
   if (case_file.empty()) {
@@ -212,6 +213,11 @@ soil::Footprint validation_footprint(const HalfspaceBlock& block) {
 
 }  // namespace
 
+void skip_case_blocks(CaseTable& root) {
+  for (const char* b : kTrackBlocks) root.skip(b);
+  for (const char* b : kSoilBlocks) root.skip(b);
+}
+
 int run_halfspace(const HalfspaceArgs& args) {
   CaseDocument document = load_case(args.case_file);
   CaseTable root = document.root();
@@ -220,6 +226,7 @@ int run_halfspace(const HalfspaceArgs& args) {
   const auto block = read_halfspace_block(root);
   for (const char* b : kTrackBlocks) root.skip(b);
   root.skip("soil_fe");
+  root.skip("domain_size");
   root.reject_unknown_keys();
   document.throw_if_errors();
   const std::string source = document.source_name();
@@ -392,6 +399,7 @@ int run_soil(const SoilArgs& args) {
   const auto block = read_halfspace_block(root);
   const soil::FeSoilOptions options = soil::read_soil_fe_block(root, document.base_directory());
   for (const char* b : kTrackBlocks) root.skip(b);
+  root.skip("domain_size");
   root.reject_unknown_keys();
   document.throw_if_errors();
   const std::string source = document.source_name();
@@ -545,6 +553,8 @@ int run_check(const CheckArgs& args) {
   const auto receivers = read_receivers(root);
   (void)read_halfspace_block(root);
   (void)soil::read_soil_fe_block(root, document.base_directory());
+  validation::DomainSizeStudySpec domain_size;
+  validation::read_domain_size_block(root, false, domain_size);
   root.reject_unknown_keys();
   document.throw_if_errors();
   print_derived(c, layers, receivers);

@@ -5,7 +5,15 @@
 #include <optional>
 #include <string>
 
+namespace railvib {
+class CaseTable;
+}
+
 namespace railvib::app {
+
+/// Marks every top-level block a railvib command reads as known, for a command that reads only
+/// some of them (reject_unknown_keys then catches misspelt blocks only).
+void skip_case_blocks(CaseTable& root);
 
 struct CheckArgs {
   std::string case_file;  ///< empty: the embedded default case
@@ -37,7 +45,15 @@ struct SoilArgs {
   std::string out_dir;
 };
 
+struct ValidateArgs {
+  std::string case_name;  ///< the validation case (domain-size)
+  std::string case_file;  ///< optional: the soil ([[soil.layers]]) and a [domain_size] block
+  std::string out_dir;
+  bool quick = false;  ///< the CI variant: fewer frequencies and domain sizes
+};
+
 int run_check(const CheckArgs& args);
+int run_validate(const ValidateArgs& args);
 int run_soil(const SoilArgs& args);
 int run_halfspace(const HalfspaceArgs& args);
 int run_track(const TrackArgs& args);

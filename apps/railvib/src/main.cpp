@@ -77,6 +77,24 @@ int main(int argc, char** argv) {
       ->excludes(soil_loads);
   soil_cmd->add_option("--out", soil.out_dir, "Output folder")->required();
 
+  ValidateArgs validate;
+  auto* validate_cmd = app.add_subcommand(
+      "validate", "Run a validation study of the paper against this suite's references (CSV and JSON)");
+  validate_cmd
+      ->add_option("--case", validate.case_name,
+                   "The study: domain-size (the axisymmetric FE/IE model against the halfspace for domain "
+                   "sizes 0.5-4 Rayleigh wavelengths, frequency and time domain; the paper's Fig. 4)")
+      ->required()
+      ->check(CLI::IsMember({"domain-size"}));
+  validate_cmd
+      ->add_option(
+          "CASE", validate.case_file,
+          "Case file (TOML) giving the soil ([[soil.layers]]) and a [domain_size] block; default: the "
+          "paper's validation soil")
+      ->check(CLI::ExistingFile);
+  validate_cmd->add_flag("--quick", validate.quick, "Fewer frequencies and domain sizes (for CI)");
+  validate_cmd->add_option("--out", validate.out_dir, "Output folder")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -91,6 +109,7 @@ int main(int argc, char** argv) {
     if (*receptance_cmd) return run_receptance(receptance);
     if (*halfspace_cmd) return run_halfspace(halfspace);
     if (*soil_cmd) return run_soil(soil);
+    if (*validate_cmd) return run_validate(validate);
   } catch (const railvib::InvalidInput& e) {
     std::fprintf(stderr, "railvib: error: %s\n", e.what());
     return 2;
