@@ -314,15 +314,20 @@ TEST(AxisymmetricModel, InfiniteElementsGoIntoTheirLayersStiffness) {
   Eigen::VectorXd vertical = Eigen::VectorXd::Zero(dofs);
   for (Eigen::Index d = 1; d < dofs; d += 2) vertical[d] = 1.0;
   const Eigen::VectorXd f = k * vertical;
+  // Interior nodes feel nothing; the border resists as a whole (Σ f_z > 0). Single border nodes
+  // may not: along a straight border the tied elements' nodal forces of a uniform translation
+  // cancel between neighbours (the far field u_z = U R/r is carried by the border's ends).
+  double resultant = 0.0;
   for (std::size_t n = 0; n < model.mesh.nodes.size(); ++n) {
     const Eigen::Vector2d& x = model.mesh.nodes[n];
     const bool border = x.x() > 4.0 - 1e-9 || x.y() < -4.0 + 1e-9;
     const double force = f.segment<2>(static_cast<Eigen::Index>(2 * n)).norm();
     if (border)
-      EXPECT_GT(force, 0.0);
+      resultant += f[static_cast<Eigen::Index>(2 * n + 1)];
     else
-      EXPECT_LT(force, 1e-9 * f.norm());
+      EXPECT_LT(force, 1e-9 * f.norm()) << "node " << n << " at (" << x.x() << ", " << x.y() << ")";
   }
+  EXPECT_GT(resultant, 1e-3 * f.norm());
 }
 
 TEST(AxisymmetricModel, InfiniteElementsExcludeTheMatchedLayer) {
