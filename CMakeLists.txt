@@ -17,6 +17,7 @@ add_subdirectory(solvers/common)
 add_subdirectory(solvers/vehicle_track)
 add_subdirectory(solvers/halfspace)
 add_subdirectory(solvers/soil)
+add_subdirectory(identification)
 add_subdirectory(validation)
 add_subdirectory(apps/railvib)
 

@@ -15,3 +15,12 @@ railvib_add_test(tram_pipeline_tests
   TIMEOUT 600)
 target_compile_definitions(tram_pipeline_tests PRIVATE RAILVIB_EXE="$<TARGET_FILE:railvib>")
 add_dependencies(tram_pipeline_tests railvib)
+
+# The site calibration (synthesize, calibrate track and soil) run as a user runs it.
+railvib_add_test(calibration_pipeline_tests
+  SOURCES calibration_pipeline_test.cpp
+  LIBS railvib::common nlohmann_json::nlohmann_json GTest::gmock
+  LABELS accuracy
+  TIMEOUT 900)
+target_compile_definitions(calibration_pipeline_tests PRIVATE RAILVIB_EXE="$<TARGET_FILE:railvib>")
+add_dependencies(calibration_pipeline_tests railvib)

@@ -34,7 +34,8 @@ namespace vt = railvib::vehicle_track;
 namespace {
 
 /// Top-level blocks of the shared soil part of a case (read by `check`, skipped by `track`).
-constexpr const char* kSoilBlocks[] = {"soil", "receivers", "halfspace", "soil_fe", "domain_size"};
+constexpr const char* kSoilBlocks[] = {"soil",    "receivers",   "halfspace",
+                                       "soil_fe", "domain_size", "calibration"};
 
 CaseDocument load_case(const std::string& case_file) {
   if (case_file.empty()) {
@@ -227,6 +228,7 @@ int run_halfspace(const HalfspaceArgs& args) {
   for (const char* b : kTrackBlocks) root.skip(b);
   root.skip("soil_fe");
   root.skip("domain_size");
+  root.skip("calibration");
   root.reject_unknown_keys();
   document.throw_if_errors();
   const std::string source = document.source_name();
@@ -400,6 +402,7 @@ int run_soil(const SoilArgs& args) {
   const soil::FeSoilOptions options = soil::read_soil_fe_block(root, document.base_directory());
   for (const char* b : kTrackBlocks) root.skip(b);
   root.skip("domain_size");
+  root.skip("calibration");
   root.reject_unknown_keys();
   document.throw_if_errors();
   const std::string source = document.source_name();
@@ -555,6 +558,7 @@ int run_check(const CheckArgs& args) {
   (void)soil::read_soil_fe_block(root, document.base_directory());
   validation::DomainSizeStudySpec domain_size;
   validation::read_domain_size_block(root, false, domain_size);
+  root.skip("calibration");  // the record of a railvib calibrate run
   root.reject_unknown_keys();
   document.throw_if_errors();
   print_derived(c, layers, receivers);

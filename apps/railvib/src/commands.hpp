@@ -52,7 +52,39 @@ struct ValidateArgs {
   bool quick = false;  ///< the CI variant: fewer frequencies and domain sizes
 };
 
+struct CalibrateTrackArgs {
+  std::string case_file;        ///< empty: the embedded default case
+  std::string receptance_file;  ///< CSV (the design's contract) or UFF 58 (.uff, .unv)
+  int uff_record = -1;          ///< which FRF of a UFF file (-1: its only one)
+  std::optional<double> fmin_hz, fmax_hz;
+  std::optional<std::string> position;  ///< sleeper | midspan (default: the case's [receptance])
+  bool fit_sleeper_mass = false;
+  double magnitude_noise = 0.0;  ///< σ of ln|α| of the measurement, when known
+  double phase_noise_deg = 0.0;  ///< σ of its phase [deg], when known
+  std::string out_file;
+};
+
+struct CalibrateSoilArgs {
+  std::string case_file;
+  std::string ppv_file;
+  std::string force_file;  ///< time_s,force_n; empty: the modelled drop
+  double drop_mass_kg = 50.0, drop_height_m = 1.0, contact_stiffness_n_per_m = 7.9e5, plate_radius_m = 0.15;
+  bool fit_damping = false;
+  double noise = 0.0;  ///< σ of ln PPV, when known
+  std::string out_file;
+};
+
+struct SynthesizeArgs {
+  std::string what;  ///< track | soil
+  std::string case_file;
+  std::string out_dir;
+  unsigned seed = 1;
+};
+
 int run_check(const CheckArgs& args);
+int run_calibrate_track(const CalibrateTrackArgs& args);
+int run_calibrate_soil(const CalibrateSoilArgs& args);
+int run_synthesize(const SynthesizeArgs& args);
 int run_validate(const ValidateArgs& args);
 int run_soil(const SoilArgs& args);
 int run_halfspace(const HalfspaceArgs& args);

@@ -77,6 +77,74 @@ int main(int argc, char** argv) {
       ->excludes(soil_loads);
   soil_cmd->add_option("--out", soil.out_dir, "Output folder")->required();
 
+  auto* calibrate_cmd = app.add_subcommand(
+      "calibrate",
+      "Fit the track or the soil of a case to measurements (writes the calibrated case and fit.json)");
+  calibrate_cmd->require_subcommand(1);
+  CalibrateTrackArgs cal_track;
+  auto* cal_track_cmd = calibrate_cmd->add_subcommand(
+      "track", "Railpad and ballast stiffness and damping from a measured vertical track receptance");
+  cal_track_cmd->add_option("CASE", cal_track.case_file, "Case file (TOML; default: the embedded case)")
+      ->check(CLI::ExistingFile);
+  cal_track_cmd
+      ->add_option(
+          "--receptance", cal_track.receptance_file,
+          "Measured receptance: CSV (frequency_hz,receptance_re_m_per_n,receptance_im_m_per_n) or UFF 58 "
+          "(.uff/.unv: receptance, mobility or accelerance FRF)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cal_track_cmd->add_option("--uff-record", cal_track.uff_record, "Which FRF record of a UFF file (0-based)");
+  cal_track_cmd->add_option("--fmin", cal_track.fmin_hz, "Lower end of the fitted band [Hz] (default 20)");
+  cal_track_cmd->add_option("--fmax", cal_track.fmax_hz, "Upper end of the fitted band [Hz] (default 2000)");
+  cal_track_cmd
+      ->add_option("--position", cal_track.position, "sleeper | midspan (default: the case's [receptance])")
+      ->check(CLI::IsMember({"sleeper", "midspan"}));
+  cal_track_cmd->add_flag("--fit-sleeper-mass", cal_track.fit_sleeper_mass, "Also fit the sleeper mass");
+  cal_track_cmd->add_option("--magnitude-noise", cal_track.magnitude_noise,
+                            "σ of ln|α| of the measurement, if known (weights and χ²)");
+  cal_track_cmd->add_option("--phase-noise-deg", cal_track.phase_noise_deg, "σ of its phase [deg], if known");
+  cal_track_cmd
+      ->add_option("--out", cal_track.out_file, "Calibrated case file (fit.json is written beside it)")
+      ->required();
+  CalibrateSoilArgs cal_soil;
+  auto* cal_soil_cmd = calibrate_cmd->add_subcommand(
+      "soil",
+      "Top-layer modulus and thickness and the halfspace modulus from falling-weight PPV against distance");
+  cal_soil_cmd->add_option("CASE", cal_soil.case_file, "Case file (TOML; default: the embedded case)")
+      ->check(CLI::ExistingFile);
+  cal_soil_cmd
+      ->add_option("--ppv", cal_soil.ppv_file, "Measured PPV: CSV distance_m,ppv_m_per_s[,component (x|z)]")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cal_soil_cmd
+      ->add_option("--force", cal_soil.force_file,
+                   "Measured drop force: CSV time_s,force_n (default: the "
+                   "modelled drop)")
+      ->check(CLI::ExistingFile);
+  cal_soil_cmd->add_option("--drop-mass", cal_soil.drop_mass_kg, "Modelled drop: mass [kg] (default 50)");
+  cal_soil_cmd->add_option("--drop-height", cal_soil.drop_height_m, "Modelled drop: height [m] (default 1)");
+  cal_soil_cmd->add_option("--contact-stiffness", cal_soil.contact_stiffness_n_per_m,
+                           "Modelled drop: buffer stiffness [N/m] (default 7.9e5: a 25 ms pulse)");
+  cal_soil_cmd->add_option("--plate-radius", cal_soil.plate_radius_m,
+                           "Loading plate radius [m] (default 0.15)");
+  cal_soil_cmd->add_flag("--fit-damping", cal_soil.fit_damping, "Also fit one damping ratio for every layer");
+  cal_soil_cmd->add_option("--noise", cal_soil.noise, "σ of ln PPV of the measurement, if known");
+  cal_soil_cmd->add_option("--out", cal_soil.out_file, "Calibrated case file (fit.json is written beside it)")
+      ->required();
+
+  SynthesizeArgs synth;
+  auto* synth_cmd = app.add_subcommand(
+      "synthesize",
+      "Write SYNTHETIC measurements (receptance or falling-weight PPV) of a case's known parameters, "
+      "with seeded noise, and the truth");
+  synth_cmd->add_option("WHAT", synth.what, "track | soil")
+      ->required()
+      ->check(CLI::IsMember({"track", "soil"}));
+  synth_cmd->add_option("CASE", synth.case_file, "Case file (TOML; default: the embedded case)")
+      ->check(CLI::ExistingFile);
+  synth_cmd->add_option("--seed", synth.seed, "Seed of the noise (std::mt19937)");
+  synth_cmd->add_option("--out", synth.out_dir, "Output folder")->required();
+
   ValidateArgs validate;
   auto* validate_cmd = app.add_subcommand(
       "validate", "Run a validation study of the paper against this suite's references (CSV and JSON)");
@@ -110,6 +178,9 @@ int main(int argc, char** argv) {
     if (*halfspace_cmd) return run_halfspace(halfspace);
     if (*soil_cmd) return run_soil(soil);
     if (*validate_cmd) return run_validate(validate);
+    if (*cal_track_cmd) return run_calibrate_track(cal_track);
+    if (*cal_soil_cmd) return run_calibrate_soil(cal_soil);
+    if (*synth_cmd) return run_synthesize(synth);
   } catch (const railvib::InvalidInput& e) {
     std::fprintf(stderr, "railvib: error: %s\n", e.what());
     return 2;

@@ -1,0 +1,547 @@
+// `railvib calibrate track|soil` (the site calibration of identification/) and `railvib
+// synthesize track|soil` (measured-like data from known parameters, for tests and trials).
+//
+// The calibrated case is the user's case text with the fitted values replaced in place
+// (case_editor.hpp) and a [calibration.track] or [calibration.soil] table appended: the record of
+// the fit (measurement, band, initial and fitted values with standard deviations and
+// identifiability, cost, residuals, iterations, time). fit.json beside it holds the same and the
+// measured and fitted curves for the report. Both are written through temporary names.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "commands.hpp"
+#include "default_case.hpp"
+#include "git_revision.hpp"
+#include "railvib/common/case_editor.hpp"
+#include "railvib/common/case_reader.hpp"
+#include "railvib/common/csv.hpp"
+#include "railvib/common/errors.hpp"
+#include "railvib/common/shared_blocks.hpp"
+#include "railvib/identification/measurements.hpp"
+#include "railvib/identification/soil_fit.hpp"
+#include "railvib/identification/track_fit.hpp"
+#include "railvib/identification/uff58.hpp"
+#include "railvib/vehicle_track/case_blocks.hpp"
+#include "railvib/vehicle_track/receptance.hpp"
+
+namespace railvib::app {
+
+namespace id = railvib::identification;
+namespace vt = railvib::vehicle_track;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The case text and its name (the embedded T2000 case without a file).
+struct CaseText {
+  std::string text, name;
+  fs::path directory;
+};
+
+CaseText load_case_text(const std::string& case_file) {
+  if (case_file.empty()) return {kDefaultCase, kDefaultCaseName, fs::current_path()};
+  std::ifstream in(case_file, std::ios::binary);
+  if (!in) throw InvalidInput(fmt::format("{}: cannot open the case file", case_file));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return {buffer.str(), case_file, fs::absolute(case_file).parent_path()};
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  return text;
+}
+
+/// A TOML string literal (basic string with escapes).
+std::string toml_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string toml_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : "nan"; }
+
+nlohmann::json json_number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
+
+/// One fitted parameter of the record.
+struct FittedValue {
+  std::string key_path;  ///< in the case, e.g. track.railpad_stiffness_n_per_m
+  std::string name;      ///< of the record, e.g. railpad_stiffness_n_per_m
+  double initial = 0.0, fitted = 0.0, standard_deviation = 0.0;
+  bool identifiable = true;
+};
+
+/// The record table [calibration.<what>] in TOML.
+std::string record_table(const std::string& what,
+                         const std::vector<std::pair<std::string, std::string>>& items,
+                         const std::vector<FittedValue>& values, const Eigen::MatrixXd& correlation) {
+  std::string t = fmt::format("\n[calibration.{}]\n", what);
+  for (const auto& [key, value] : items) t += fmt::format("{} = {}\n", key, value);
+  std::string names;
+  for (const FittedValue& v : values) names += (names.empty() ? "" : ", ") + toml_string(v.name);
+  t += fmt::format("parameters = [{}]\n", names);
+  for (const FittedValue& v : values) {
+    t += fmt::format("{} = {{ initial = {}, fitted = {}, standard_deviation = {}, identifiable = {} }}\n",
+                     v.name, toml_number(v.initial), toml_number(v.fitted), toml_number(v.standard_deviation),
+                     v.identifiable ? "true" : "false");
+  }
+  t += "correlation = [";
+  for (Eigen::Index i = 0; i < correlation.rows(); ++i) {
+    t += i == 0 ? "[" : ", [";
+    for (Eigen::Index j = 0; j < correlation.cols(); ++j)
+      t += (j ? ", " : "") + toml_number(correlation(i, j));
+    t += "]";
+  }
+  t += "]\n";
+  return t;
+}
+
+/// The calibrated case: the fitted values in place, any earlier record of the same fit
+/// replaced by the new one.
+std::string calibrated_case(const CaseText& c, const std::string& what,
+                            const std::vector<FittedValue>& values, const std::string& record) {
+  std::vector<CaseValue> edits;
+  for (const FittedValue& v : values) edits.push_back({v.key_path, v.fitted});
+  std::string text = without_table(with_case_values(c.text, c.name, edits), "calibration." + what);
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  return text + "\n" + record;
+}
+
+void write_outputs(const fs::path& out_file, const std::string& case_text, const nlohmann::json& fit) {
+  const fs::path dir = out_file.has_parent_path() ? out_file.parent_path() : fs::path(".");
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec)
+    throw InvalidInput(fmt::format("--out {}: cannot create the folder {}: {}", out_file.string(),
+                                   dir.string(), ec.message()));
+  StagedOutput out(dir);
+  out.add(out_file.filename().string(), [&](std::ostream& o) { o << case_text; });
+  out.add("fit.json", [&](std::ostream& o) { o << fit.dump(2) << "\n"; });
+  out.commit();
+}
+
+Eigen::MatrixXd or_nan(const Eigen::MatrixXd& m, std::size_t n) {
+  if (m.rows() == static_cast<Eigen::Index>(n) && m.cols() == static_cast<Eigen::Index>(n)) return m;
+  return Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n),
+                                   std::numeric_limits<double>::quiet_NaN());
+}
+
+bool is_uff(const fs::path& path) {
+  std::string ext = path.extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext == ".uff" || ext == ".unv";
+}
+
+}  // namespace
+
+int run_calibrate_track(const CalibrateTrackArgs& args) {
+  const CaseText c = load_case_text(args.case_file);
+  CaseDocument document = CaseDocument::parse_string(c.text, c.name);
+  CaseTable root = document.root();
+  const vt::TrackCase track_case = vt::read_track_case(document, root);
+  skip_case_blocks(root);
+  root.reject_unknown_keys();
+  document.throw_if_errors();
+
+  const fs::path measurement = args.receptance_file;
+  const id::MeasuredReceptance measured = is_uff(measurement)
+                                              ? id::read_receptance_uff(measurement, args.uff_record)
+                                              : id::read_receptance_csv(measurement);
+  id::TrackFitOptions options;
+  options.fmin_hz = args.fmin_hz.value_or(options.fmin_hz);
+  options.fmax_hz = args.fmax_hz.value_or(options.fmax_hz);
+  options.position = track_case.receptance.position;
+  if (args.position)
+    options.position =
+        *args.position == "sleeper" ? vt::ReceptancePosition::sleeper : vt::ReceptancePosition::midspan;
+  options.fit_sleeper_mass = args.fit_sleeper_mass;
+  if (args.magnitude_noise > 0.0 && args.phase_noise_deg > 0.0) {
+    // Maximum likelihood with the stated noise: w = 1/σ.
+    options.magnitude_noise = args.magnitude_noise;
+    options.phase_noise_rad = args.phase_noise_deg * std::numbers::pi / 180.0;
+    options.magnitude_weight = 1.0 / options.magnitude_noise;
+    options.phase_weight = 1.0 / options.phase_noise_rad;
+  }
+  spdlog::info("calibrate track: {} points from {}, band {}–{} Hz, receptance at the {}",
+               measured.frequency_hz.size(), measured.source, options.fmin_hz, options.fmax_hz,
+               vt::to_string(options.position));
+  const id::TrackFitResult fit =
+      id::fit_track(track_case.track, measured.frequency_hz, measured.receptance_m_per_n, options);
+  std::printf("%s\n", fit.brief_report().c_str());
+  if (fit.poor_fit) spdlog::warn("calibrate track: POOR FIT: {}", fit.poor_fit_reason);
+  for (std::size_t j = 0; j < fit.parameter_names.size(); ++j) {
+    if (!fit.identifiable[j])
+      spdlog::warn("calibrate track: {} is not identifiable from these data (see the correlations)",
+                   fit.parameter_names[j]);
+  }
+
+  std::vector<FittedValue> values;
+  for (std::size_t j = 0; j < fit.parameter_names.size(); ++j) {
+    values.push_back({"track." + fit.parameter_names[j], fit.parameter_names[j], fit.initial_values[j],
+                      fit.final_values[j], fit.standard_deviations[j],
+                      static_cast<bool>(fit.identifiable[j])});
+  }
+  const Eigen::MatrixXd correlation = or_nan(fit.correlation, values.size());
+  const std::vector<std::pair<std::string, std::string>> items{
+      {"method",
+       toml_string("railvib calibrate track: Ceres Levenberg-Marquardt on ln p, log-magnitude and phase "
+                   "residuals")},
+      {"measurement", toml_string(measured.source)},
+      {"date", toml_string(utc_now())},
+      {"railvib", toml_string(fmt::format("{} ({})", RAILVIB_VERSION, kGitRevision))},
+      {"position", toml_string(vt::to_string(options.position))},
+      {"band_hz", fmt::format("[{}, {}]", toml_number(fit.band_min_hz), toml_number(fit.band_max_hz))},
+      {"frequencies", std::to_string(fit.frequency_count)},
+      {"cost", toml_number(fit.final_cost)},
+      {"rms_magnitude_residual_db", toml_number(fit.rms_magnitude_residual_db)},
+      {"rms_phase_residual_deg", toml_number(fit.rms_phase_residual_deg)},
+      {"reduced_chi_square", toml_number(fit.reduced_chi_square)},
+      {"iterations", std::to_string(fit.iterations)},
+      {"runs", std::to_string(fit.runs)},
+      {"runs_at_best", std::to_string(fit.runs_at_best)},
+      {"converged", fit.converged ? "true" : "false"},
+      {"wall_time_s", toml_number(fit.wall_time_s)},
+      {"poor_fit", fit.poor_fit ? "true" : "false"},
+      {"poor_fit_reason", toml_string(fit.poor_fit_reason)},
+  };
+  const std::string text =
+      calibrated_case(c, "track", values, record_table("track", items, values, correlation));
+
+  // fit.json: the record and the curves (measured and fitted receptance over the measurement).
+  nlohmann::json j;
+  j["kind"] = "track";
+  for (const auto& [key, value] : items)
+    j[key] = nlohmann::json::parse(value == "nan" ? "null" : value, nullptr, false);
+  nlohmann::json params = nlohmann::json::array();
+  for (const FittedValue& v : values) {
+    params.push_back({{"name", v.name},
+                      {"initial", v.initial},
+                      {"fitted", v.fitted},
+                      {"standard_deviation", json_number(v.standard_deviation)},
+                      {"identifiable", v.identifiable}});
+  }
+  j["parameters"] = params;
+  nlohmann::json corr = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < correlation.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index k = 0; k < correlation.cols(); ++k) row.push_back(json_number(correlation(r, k)));
+    corr.push_back(row);
+  }
+  j["correlation"] = corr;
+  j["termination"] = fit.termination_message;
+  j["initial_guess_notes"] = fit.initial_guess_notes;
+  const id::TrackReceptanceModel model(fit.fitted, options.position);
+  const std::vector<std::complex<double>> fitted_alpha = model.receptance_m_per_n(measured.frequency_hz);
+  std::vector<double> mre, mim, fre, fim;
+  for (std::size_t i = 0; i < measured.frequency_hz.size(); ++i) {
+    const std::complex<double> a = fitted_alpha[i];
+    mre.push_back(measured.receptance_m_per_n[i].real());
+    mim.push_back(measured.receptance_m_per_n[i].imag());
+    fre.push_back(a.real());
+    fim.push_back(a.imag());
+  }
+  j["curves"] = {{"frequency_hz", measured.frequency_hz},
+                 {"measured_re_m_per_n", mre},
+                 {"measured_im_m_per_n", mim},
+                 {"fitted_re_m_per_n", fre},
+                 {"fitted_im_m_per_n", fim}};
+  write_outputs(args.out_file, text, j);
+  spdlog::info("wrote {} and fit.json", args.out_file);
+  return 0;
+}
+
+int run_calibrate_soil(const CalibrateSoilArgs& args) {
+  const CaseText c = load_case_text(args.case_file);
+  CaseDocument document = CaseDocument::parse_string(c.text, c.name);
+  CaseTable root = document.root();
+  const std::vector<SoilLayer> layers = read_soil_layers(root);
+  skip_case_blocks(root);
+  root.reject_unknown_keys();
+  document.throw_if_errors();
+  if (layers.size() < 2) {
+    throw InvalidInput(
+        fmt::format("{}: [[soil.layers]] has {} layer(s): the soil fit needs a top layer over a halfspace "
+                    "(at least 2 layers) as its start",
+                    c.name, layers.size()));
+  }
+  const id::PpvMeasurement ppv = id::read_ppv_csv(args.ppv_file);
+  for (std::size_t i = 1; i < ppv.component.size(); ++i) {
+    if (ppv.component[i] != ppv.component[0]) {
+      throw InvalidInput(
+          fmt::format("{}:{}: component '{}' after '{}': one component per file (fit each component "
+                      "from its own file)",
+                      ppv.source, ppv.lines[i], ppv.component[i], ppv.component[0]));
+    }
+  }
+  id::FallingWeightLoad load;
+  load.drop_mass_kg = args.drop_mass_kg;
+  load.drop_height_m = args.drop_height_m;
+  load.contact_stiffness_n_per_m = args.contact_stiffness_n_per_m;
+  load.plate_radius_m = args.plate_radius_m;
+  std::string force_source = "modelled drop";
+  if (!args.force_file.empty()) {
+    const id::ForceHistory force = id::read_force_history_csv(args.force_file);
+    load.dt_s = force.dt_s;
+    load.force_n = force.force_n;
+    force_source = force.source;
+  }
+  id::SoilFitOptions options;
+  options.model.component = id::ppv_component(ppv.component.front());
+  if (args.fit_damping) options.parameters.push_back(id::SoilParameter::damping_ratio);
+  options.noise_sigma_ln = args.noise;
+  spdlog::info("calibrate soil: {} PPV values from {} ({}), load: {}", ppv.distance_m.size(), ppv.source,
+               ppv.component.front(), force_source);
+  const id::SoilFitResult fit = id::fit_soil(layers, load, ppv.distance_m, ppv.ppv_m_per_s, options);
+  std::printf("%s\n", fit.brief_report().c_str());
+  if (fit.poor_fit) spdlog::warn("calibrate soil: POOR FIT: {}", fit.poor_fit_reason);
+  if (!fit.identifiability_message.empty()) spdlog::warn("calibrate soil: {}", fit.identifiability_message);
+
+  // Where each parameter lives in the case.
+  const std::size_t last = layers.size() - 1;
+  std::vector<FittedValue> values;
+  std::vector<CaseValue> extra;  // the damping ratio of the layers after the first
+  for (std::size_t k = 0; k < options.parameters.size(); ++k) {
+    std::string path;
+    switch (options.parameters[k]) {
+      case id::SoilParameter::top_youngs_modulus:
+        path = "soil.layers[0].youngs_modulus_pa";
+        break;
+      case id::SoilParameter::top_thickness:
+        path = "soil.layers[0].thickness_m";
+        break;
+      case id::SoilParameter::halfspace_youngs_modulus:
+        path = fmt::format("soil.layers[{}].youngs_modulus_pa", last);
+        break;
+      case id::SoilParameter::damping_ratio:
+        path = "soil.layers[0].damping_ratio";
+        for (std::size_t l = 1; l < layers.size(); ++l)
+          extra.push_back({fmt::format("soil.layers[{}].damping_ratio", l), fit.value[k]});
+        break;
+    }
+    values.push_back({path, fit.names[k], fit.initial[k], fit.value[k], fit.standard_deviation[k],
+                      static_cast<bool>(fit.identifiable[k])});
+  }
+  const Eigen::MatrixXd correlation = or_nan(fit.correlation, values.size());
+  const std::vector<std::pair<std::string, std::string>> items{
+      {"method",
+       toml_string("railvib calibrate soil: Ceres Levenberg-Marquardt on ln p, residuals ln(PPV_model / "
+                   "PPV_measured), layered halfspace forward model")},
+      {"measurement", toml_string(ppv.source)},
+      {"force", toml_string(force_source)},
+      {"component", toml_string(std::string(1, ppv.component.front()))},
+      {"date", toml_string(utc_now())},
+      {"railvib", toml_string(fmt::format("{} ({})", RAILVIB_VERSION, kGitRevision))},
+      {"cost", toml_number(fit.cost)},
+      {"rms_residual_db", toml_number(fit.rms_residual_db)},
+      {"iterations", std::to_string(fit.iterations)},
+      {"converged", fit.converged ? "true" : "false"},
+      {"wall_time_s", toml_number(fit.wall_time_s)},
+      {"poor_fit", fit.poor_fit ? "true" : "false"},
+      {"poor_fit_reason", toml_string(fit.poor_fit_reason)},
+      {"identifiability", toml_string(fit.identifiability_message)},
+  };
+  std::string text = calibrated_case(c, "soil", values, record_table("soil", items, values, correlation));
+  if (!extra.empty()) text = with_case_values(text, c.name, extra);
+
+  nlohmann::json j;
+  j["kind"] = "soil";
+  for (const auto& [key, value] : items)
+    j[key] = nlohmann::json::parse(value == "nan" ? "null" : value, nullptr, false);
+  nlohmann::json params = nlohmann::json::array();
+  for (const FittedValue& v : values) {
+    params.push_back({{"name", v.name},
+                      {"initial", v.initial},
+                      {"fitted", v.fitted},
+                      {"standard_deviation", json_number(v.standard_deviation)},
+                      {"identifiable", v.identifiable}});
+  }
+  j["parameters"] = params;
+  nlohmann::json corr = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < correlation.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index k = 0; k < correlation.cols(); ++k) row.push_back(json_number(correlation(r, k)));
+    corr.push_back(row);
+  }
+  j["correlation"] = corr;
+  j["termination"] = fit.ceres_message;
+  j["curves"] = {{"distance_m", ppv.distance_m},
+                 {"measured_ppv_m_per_s", ppv.ppv_m_per_s},
+                 {"fitted_ppv_m_per_s", fit.model_ppv_m_per_s}};
+  write_outputs(args.out_file, text, j);
+  spdlog::info("wrote {} and fit.json", args.out_file);
+  return 0;
+}
+
+namespace {
+
+/// The noise model and grid of `railvib synthesize` (datasets/synthetic/README.md).
+constexpr double kSyntheticMagnitudeNoise = 0.02;  ///< σ of ln|α| (2 %)
+constexpr double kSyntheticPhaseNoiseDeg = 2.0;    ///< σ of arg α [deg]
+constexpr double kSyntheticPpvNoise = 0.05;        ///< σ of ln PPV (5 %)
+constexpr double kSyntheticDistancesM[] = {2.0, 3.0, 5.0, 8.0, 12.0, 20.0, 30.0};
+
+void write_readme(StagedOutput& out, const std::string& text) {
+  out.add("README.md", [&](std::ostream& o) { o << text; });
+}
+
+int synthesize_track(const CaseText& c, const SynthesizeArgs& args) {
+  CaseDocument document = CaseDocument::parse_string(c.text, c.name);
+  CaseTable root = document.root();
+  const vt::TrackCase track_case = vt::read_track_case(document, root);
+  skip_case_blocks(root);
+  root.reject_unknown_keys();
+  document.throw_if_errors();
+  const vt::TrackModel& truth = track_case.track;
+  const vt::ReceptanceOptions& grid = track_case.receptance;
+  std::vector<double> f;
+  for (double x = grid.fmin_hz; x <= grid.fmax_hz * (1.0 + 1e-12); x += grid.df_hz) f.push_back(x);
+  const double phase_noise = kSyntheticPhaseNoiseDeg * std::numbers::pi / 180.0;
+  const auto alpha =
+      id::synthetic_receptance(truth, grid.position, f, kSyntheticMagnitudeNoise, phase_noise, args.seed);
+  fs::create_directories(args.out_dir);
+  StagedOutput out(args.out_dir);
+  std::vector<double> re, im;
+  for (const auto& a : alpha) {
+    re.push_back(a.real());
+    im.push_back(a.imag());
+  }
+  out.add("receptance.csv", [&](std::ostream& o) {
+    o << "# SYNTHETIC receptance (railvib synthesize track, seed " << args.seed << "): not a measurement\n";
+    write_csv(o, {"frequency_hz", "receptance_re_m_per_n", "receptance_im_m_per_n"}, {&f, &re, &im});
+  });
+  // The same data as an analyser would export it: UFF 58, accelerance A = −ω² α.
+  id::Uff58Record record;
+  record.id1 = "SYNTHETIC track accelerance (railvib synthesize track)";
+  record.id2 = fmt::format("seed {}, magnitude noise {}, phase noise {} deg", args.seed,
+                           kSyntheticMagnitudeNoise, kSyntheticPhaseNoiseDeg);
+  record.function_type = id::uff58::kFunctionFrequencyResponse;
+  record.response_node = record.reference_node = 1;
+  record.response_direction = record.reference_direction =
+      -3;  // −Z: the hammer and the accelerometer point down
+  record.abscissa_axis.specific_data_type = id::uff58::kDataFrequency;
+  record.abscissa_axis.label = "Frequency";
+  record.abscissa_axis.units_label = "Hz";
+  record.numerator_axis.specific_data_type = id::uff58::kDataAcceleration;
+  record.numerator_axis.label = "Acceleration";
+  record.numerator_axis.units_label = "m/s^2";
+  record.denominator_axis.specific_data_type = id::uff58::kDataExcitationForce;
+  record.denominator_axis.force_unit_exponent = 1;
+  record.denominator_axis.label = "Force";
+  record.denominator_axis.units_label = "N";
+  record.abscissa_min = f.front();
+  record.abscissa_increment = grid.df_hz;
+  record.abscissa = f;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double w = 2.0 * std::numbers::pi * f[i];
+    record.ordinate.push_back(-w * w * alpha[i]);
+  }
+  const fs::path uff_tmp = fs::path(args.out_dir) / "accelerance.uff.tmp-write";
+  id::write_uff58(uff_tmp, {record});
+  out.add("accelerance.uff", [&](std::ostream& o) {
+    std::ifstream in(uff_tmp, std::ios::binary);
+    o << in.rdbuf();
+  });
+  out.add("truth.toml", [&](std::ostream& o) {
+    o << "# The parameters the SYNTHETIC data were made from (railvib synthesize track)\n[track]\n"
+      << "railpad_stiffness_n_per_m = " << toml_number(truth.railpad_stiffness_n_per_m) << "\n"
+      << "railpad_damping_n_s_per_m = " << toml_number(truth.railpad_damping_n_s_per_m) << "\n"
+      << "ballast_stiffness_n_per_m = " << toml_number(truth.ballast_stiffness_n_per_m) << "\n"
+      << "ballast_damping_n_s_per_m = " << toml_number(truth.ballast_damping_n_s_per_m) << "\n"
+      << "sleeper_mass_kg = " << toml_number(truth.sleeper_mass_kg) << "\n\n[noise]\n"
+      << "seed = " << args.seed << "\nmagnitude_sigma_ln = " << kSyntheticMagnitudeNoise
+      << "\nphase_sigma_deg = " << kSyntheticPhaseNoiseDeg << "\nposition = \""
+      << vt::to_string(grid.position) << "\"\n";
+  });
+  write_readme(
+      out, fmt::format("# SYNTHETIC track receptance\n\nMade by `railvib synthesize track {} --seed {}` from "
+                       "the case's track (truth.toml): the model's receptance at the {} times "
+                       "exp(σ_m z + i σ_φ y), z, y ~ N(0, 1), σ_m = {}, σ_φ = {}°, std::mt19937({}). Not a "
+                       "measurement.\n\n- `receptance.csv`: the design's receptance contract.\n- "
+                       "`accelerance.uff`: the same as an analyser exports it, UFF 58 accelerance "
+                       "(A = −ω² α).\n",
+                       c.name, args.seed, vt::to_string(grid.position), kSyntheticMagnitudeNoise,
+                       kSyntheticPhaseNoiseDeg, args.seed));
+  out.commit();
+  fs::remove(uff_tmp);
+  spdlog::info("wrote receptance.csv, accelerance.uff, truth.toml and README.md (SYNTHETIC) in {}",
+               args.out_dir);
+  return 0;
+}
+
+int synthesize_soil(const CaseText& c, const SynthesizeArgs& args) {
+  CaseDocument document = CaseDocument::parse_string(c.text, c.name);
+  CaseTable root = document.root();
+  const std::vector<SoilLayer> truth = read_soil_layers(root);
+  skip_case_blocks(root);
+  root.reject_unknown_keys();
+  document.throw_if_errors();
+  if (truth.empty())
+    throw InvalidInput(c.name + ": [[soil.layers]] is missing: `synthesize soil` needs the soil");
+  const id::FallingWeightLoad load;  // the modelled drop: 50 kg from 1 m on a buffered plate
+  const std::vector<double> distances(std::begin(kSyntheticDistancesM), std::end(kSyntheticDistancesM));
+  const std::vector<double> ppv = id::synthetic_ppv(truth, load, distances, kSyntheticPpvNoise, args.seed);
+  const id::ForceHistory force = id::drop_force_history(load);
+  fs::create_directories(args.out_dir);
+  StagedOutput out(args.out_dir);
+  out.add("ppv.csv", [&](std::ostream& o) {
+    o << "# SYNTHETIC falling-weight PPV (railvib synthesize soil, seed " << args.seed
+      << "): not a measurement\n";
+    write_csv(o, {"distance_m", "ppv_m_per_s"}, {&distances, &ppv});
+  });
+  std::vector<double> t;
+  for (std::size_t i = 0; i < force.force_n.size(); ++i) t.push_back(static_cast<double>(i) * force.dt_s);
+  out.add("force.csv", [&](std::ostream& o) {
+    o << "# SYNTHETIC drop force: 50 kg from 1 m on a buffer of 7.9e5 N/m (half-sine), downward positive\n";
+    write_csv(o, {"time_s", "force_n"}, {&t, &force.force_n});
+  });
+  out.add("truth.toml", [&](std::ostream& o) {
+    o << "# The soil the SYNTHETIC data were made from (railvib synthesize soil)\n";
+    for (const SoilLayer& l : truth) {
+      o << "\n[[soil.layers]]\n";
+      if (std::isfinite(l.thickness_m)) o << "thickness_m = " << toml_number(l.thickness_m) << "\n";
+      o << "youngs_modulus_pa = " << toml_number(l.youngs_modulus_pa)
+        << "\npoisson_ratio = " << toml_number(l.poisson_ratio)
+        << "\ndensity_kg_per_m3 = " << toml_number(l.density_kg_per_m3)
+        << "\ndamping_ratio = " << toml_number(l.damping_ratio) << "\n";
+    }
+    o << "\n[noise]\nseed = " << args.seed << "\nppv_sigma_ln = " << kSyntheticPpvNoise << "\n";
+  });
+  write_readme(
+      out,
+      fmt::format("# SYNTHETIC falling-weight PPV\n\nMade by `railvib synthesize soil {} --seed {}` from "
+                  "the case's soil (truth.toml): the vertical PPV of the layered-halfspace model under "
+                  "the modelled drop (force.csv) at 2, 3, 5, 8, 12, 20 and 30 m, times exp(σ z), "
+                  "z ~ N(0, 1), σ = {}, std::mt19937({}). Not a measurement.\n",
+                  c.name, args.seed, kSyntheticPpvNoise, args.seed));
+  out.commit();
+  spdlog::info("wrote ppv.csv, force.csv, truth.toml and README.md (SYNTHETIC) in {}", args.out_dir);
+  return 0;
+}
+
+}  // namespace
+
+int run_synthesize(const SynthesizeArgs& args) {
+  const CaseText c = load_case_text(args.case_file);
+  return args.what == "track" ? synthesize_track(c, args) : synthesize_soil(c, args);
+}
+
+}  // namespace railvib::app
