@@ -115,6 +115,34 @@ std::string record_table(const std::string& what,
   return t;
 }
 
+/// fit.json's record: the items of the TOML record (their TOML values read as JSON), the
+/// parameters and the correlation matrix.
+nlohmann::json fit_record_json(const std::string& kind,
+                               const std::vector<std::pair<std::string, std::string>>& items,
+                               const std::vector<FittedValue>& values, const Eigen::MatrixXd& correlation) {
+  nlohmann::json j;
+  j["kind"] = kind;
+  for (const auto& [key, value] : items)
+    j[key] = nlohmann::json::parse(value == "nan" ? "null" : value, nullptr, false);
+  nlohmann::json params = nlohmann::json::array();
+  for (const FittedValue& v : values) {
+    params.push_back({{"name", v.name},
+                      {"initial", v.initial},
+                      {"fitted", v.fitted},
+                      {"standard_deviation", json_number(v.standard_deviation)},
+                      {"identifiable", v.identifiable}});
+  }
+  j["parameters"] = params;
+  nlohmann::json corr = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < correlation.rows(); ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (Eigen::Index k = 0; k < correlation.cols(); ++k) row.push_back(json_number(correlation(r, k)));
+    corr.push_back(row);
+  }
+  j["correlation"] = corr;
+  return j;
+}
+
 /// The calibrated case: the fitted values in place, any earlier record of the same fit
 /// replaced by the new one.
 std::string calibrated_case(const CaseText& c, const std::string& what,
@@ -227,26 +255,7 @@ int run_calibrate_track(const CalibrateTrackArgs& args) {
       calibrated_case(c, "track", values, record_table("track", items, values, correlation));
 
   // fit.json: the record and the curves (measured and fitted receptance over the measurement).
-  nlohmann::json j;
-  j["kind"] = "track";
-  for (const auto& [key, value] : items)
-    j[key] = nlohmann::json::parse(value == "nan" ? "null" : value, nullptr, false);
-  nlohmann::json params = nlohmann::json::array();
-  for (const FittedValue& v : values) {
-    params.push_back({{"name", v.name},
-                      {"initial", v.initial},
-                      {"fitted", v.fitted},
-                      {"standard_deviation", json_number(v.standard_deviation)},
-                      {"identifiable", v.identifiable}});
-  }
-  j["parameters"] = params;
-  nlohmann::json corr = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < correlation.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index k = 0; k < correlation.cols(); ++k) row.push_back(json_number(correlation(r, k)));
-    corr.push_back(row);
-  }
-  j["correlation"] = corr;
+  nlohmann::json j = fit_record_json("track", items, values, correlation);
   j["termination"] = fit.termination_message;
   j["initial_guess_notes"] = fit.initial_guess_notes;
   const id::TrackReceptanceModel model(fit.fitted, options.position);
@@ -362,26 +371,7 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
   std::string text = calibrated_case(c, "soil", values, record_table("soil", items, values, correlation));
   if (!extra.empty()) text = with_case_values(text, c.name, extra);
 
-  nlohmann::json j;
-  j["kind"] = "soil";
-  for (const auto& [key, value] : items)
-    j[key] = nlohmann::json::parse(value == "nan" ? "null" : value, nullptr, false);
-  nlohmann::json params = nlohmann::json::array();
-  for (const FittedValue& v : values) {
-    params.push_back({{"name", v.name},
-                      {"initial", v.initial},
-                      {"fitted", v.fitted},
-                      {"standard_deviation", json_number(v.standard_deviation)},
-                      {"identifiable", v.identifiable}});
-  }
-  j["parameters"] = params;
-  nlohmann::json corr = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < correlation.rows(); ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index k = 0; k < correlation.cols(); ++k) row.push_back(json_number(correlation(r, k)));
-    corr.push_back(row);
-  }
-  j["correlation"] = corr;
+  nlohmann::json j = fit_record_json("soil", items, values, correlation);
   j["termination"] = fit.ceres_message;
   j["curves"] = {{"distance_m", ppv.distance_m},
                  {"measured_ppv_m_per_s", ppv.ppv_m_per_s},
