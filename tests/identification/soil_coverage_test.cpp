@@ -1,5 +1,5 @@
 // Coverage of the ±2σ intervals of the falling-weight soil calibration (identification/soil_fit.hpp)
-// over 20 seeded noise draws (slow: 20 fits of 10–30 s each).
+// over 20 seeded noise draws (slow: 20 fits of 10–50 s each).
 //
 // The site, the drop, the distances, the start and the noise are those of soil_fit_test.cpp: the
 // paper's layered soil (h₁ = 2.5 m, E₁ = 120 MPa over E₂ = 704 MPa, β = 0.02), PPV at 2, 4, 7, 11,
@@ -19,7 +19,8 @@
 //   σ known, without the secant:  E₁ 19, h₁ 20, E₂ 17 (the local σ of E₂ is too small);
 // all three accuracy criteria of the brief (5 %, 10 %, 10 %) in 15 of the 20 draws (E₂ misses
 // them, with errors up to +15 % against σ ≈ 7–10 %; E₁ once, +6.3 %); none flagged poor; 3212
-// forward evaluations, 395 s in all, 10–31 s per fit. See the printout for the table.
+// forward evaluations, 395 s in all (534 s in a second run; 10–50 s per fit as the load of the
+// shared cores varied). See the printout for the table.
 #include <gtest/gtest.h>
 
 #include <chrono>

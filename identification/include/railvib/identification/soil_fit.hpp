@@ -51,8 +51,9 @@
 //      by the linearised level shift −J_E·r/J_E·J_E (55 evaluations for E₁, h₁, E₂);
 //   3. Levenberg–Marquardt of 4 iterations from the 2 best grid points that are not grid
 //      neighbours; the best end is the initial guess (SoilFitResult::searched, search_log).
-// Then Levenberg–Marquardt to convergence. Measured on the paper's site with 5 % noise: 130–220
-// evaluations in all, about 100 of them in the search, 12–35 s on two shared cores.
+// Then Levenberg–Marquardt to convergence. Measured on the paper's site with 5 % noise (20 draws):
+// 132–243 evaluations in all, 90–110 of them in the search; 10 s on two cores, 10–31 s when they
+// are shared with other jobs.
 //
 // Covariance and diagnostics. The covariance of x is ceres::Covariance's (JᵀJ)⁻¹ (dense SVD)
 // scaled by s² = 2·cost/(m − n) = Σ r_i²/(m − n) when σ is not known (unscaled when it is);
@@ -143,8 +144,9 @@ struct PpvModelOptions {
   /// above it; in (0, 0.1]. 3e-3 gives f_e = 77 Hz and f_B = 100 Hz for the default 25 ms pulse
   /// (above its main lobe, 1.5/duration = 60 Hz).
   double band_energy_fraction = 3e-3;
-  /// Samples per pulse duration of the modelled drop (Δt = duration / this); >= 20. The peak is
-  /// refined by a parabola, so 100 samples (0.25 ms) put its error far below 0.1 %.
+  /// Samples per pulse duration of the modelled drop (Δt = duration / this, also the output
+  /// sampling); >= 20. 100 samples (0.25 ms) resolve the 10 ms period of the band limit 40 times,
+  /// and the peak is refined by a parabola through the largest sample and its neighbours.
   int samples_per_pulse = 100;
   /// Model the uniform disc by 4 point loads (a degree-3 cubature on the disc, 2 distinct
   /// sources for receivers on the x axis) when every distance is at least 5 plate radii: about 4
@@ -159,8 +161,8 @@ struct PpvModelOptions {
 };
 
 /// PPV [m/s] at the surface at each distance r_i [m] (> 0) from the centre of the plate, for the
-/// layered `profile` (top to bottom, the last layer the halfspace; every damping ratio > 0).
-/// Throws InvalidInput for bad input.
+/// layered `profile` (top to bottom, the last layer the halfspace, whose damping ratio must be
+/// > 0). Throws InvalidInput for bad input.
 [[nodiscard]] std::vector<double> falling_weight_ppv(const std::vector<SoilLayer>& profile,
                                                      const FallingWeightLoad& load,
                                                      const std::vector<double>& distances_m,
