@@ -29,24 +29,12 @@
 #include <vector>
 
 #include "railvib/identification/soil_fit.hpp"
+#include "soil_site_fixture.hpp"
 
 namespace railvib::identification {
 namespace {
 
-std::vector<SoilLayer> coverage_site() {
-  SoilLayer top;
-  top.thickness_m = 2.5;
-  top.youngs_modulus_pa = 120e6;
-  top.poisson_ratio = 0.3;
-  top.density_kg_per_m3 = 1600.0;
-  top.damping_ratio = 0.02;
-  SoilLayer halfspace;
-  halfspace.youngs_modulus_pa = 704e6;
-  halfspace.poisson_ratio = 0.3;
-  halfspace.density_kg_per_m3 = 3500.0;
-  halfspace.damping_ratio = 0.02;
-  return {top, halfspace};
-}
+using test::paper_site;
 
 TEST(SoilFitCoverage, TwoSigmaIntervalsContainTheTruthInAtLeast17Of20Draws) {
   constexpr int kDraws = 20;
@@ -57,7 +45,7 @@ TEST(SoilFitCoverage, TwoSigmaIntervalsContainTheTruthInAtLeast17Of20Draws) {
   const double truth[] = {120e6, 2.5, 704e6};
   const double tolerance[] = {0.05, 0.10, 0.10};
   const FallingWeightLoad load;
-  std::vector<SoilLayer> start = coverage_site();
+  std::vector<SoilLayer> start = paper_site();
   start[0].youngs_modulus_pa *= 1.4;
   start[0].thickness_m *= 1.4;
   start[1].youngs_modulus_pa *= 0.6;
@@ -71,7 +59,7 @@ TEST(SoilFitCoverage, TwoSigmaIntervalsContainTheTruthInAtLeast17Of20Draws) {
       "seed: error [%%] (σ [%%], z = ln(p̂/p)/σ, z with the estimated s²; σ without the secant) for E1, "
       "h1, E2\n");
   for (int seed = 1; seed <= kDraws; ++seed) {
-    const auto data = synthetic_ppv(coverage_site(), load, distances_m, kNoise, static_cast<unsigned>(seed));
+    const auto data = synthetic_ppv(paper_site(), load, distances_m, kNoise, static_cast<unsigned>(seed));
     const SoilFitResult r = fit_soil(start, load, distances_m, data, options);
     ASSERT_EQ(r.value.size(), 3u);
     double sum_squares = 0.0;

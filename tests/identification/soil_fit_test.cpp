@@ -30,26 +30,14 @@
 #include "railvib/common/errors.hpp"
 #include "railvib/identification/soil_fit.hpp"
 #include "railvib_test.hpp"
+#include "soil_site_fixture.hpp"
 
 namespace railvib::identification {
 namespace {
 
 using railvib::test::is_close;
 
-std::vector<SoilLayer> paper_site() {
-  SoilLayer top;
-  top.thickness_m = 2.5;
-  top.youngs_modulus_pa = 120e6;
-  top.poisson_ratio = 0.3;
-  top.density_kg_per_m3 = 1600.0;
-  top.damping_ratio = 0.02;
-  SoilLayer halfspace;
-  halfspace.youngs_modulus_pa = 704e6;
-  halfspace.poisson_ratio = 0.3;
-  halfspace.density_kg_per_m3 = 3500.0;
-  halfspace.damping_ratio = 0.02;
-  return {top, halfspace};
-}
+using test::paper_site;
 
 /// The start of the fits: E₁ 40 % high, h₁ 40 % thick, E₂ 40 % low.
 std::vector<SoilLayer> start_profile() {
