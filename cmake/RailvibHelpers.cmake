@@ -24,6 +24,8 @@ endfunction()
 # railvib_add_test(<name> SOURCES ... LIBS ... LABELS ... [TIMEOUT s]):
 # one GoogleTest executable registered with CTest under the given labels
 # (unit: < 1 s each; accuracy: closed-form checks < 30 s; slow: opt-in).
+# Each test runs single-threaded: ctest runs two at once on two cores, and OpenMP teams of two
+# per test would oversubscribe them (busy-waiting threads slowed tests many times over).
 function(railvib_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -33,5 +35,6 @@ function(railvib_add_test name)
     set(ARG_TIMEOUT 300)
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+                       ENVIRONMENT OMP_NUM_THREADS=1
                        DISCOVERY_TIMEOUT 60)
 endfunction()

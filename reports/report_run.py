@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import datetime
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -315,20 +314,16 @@ def third_octave_figures(data: RunFolder, figures: FigureWriter) -> Section:
 
 
 def din4150_2_lines(receiver: dict) -> list[tuple[float, str]]:
-    """The DIN 4150-2 lines of a receiver's verdict: A_u when it decided on KB_Fmax, else A_r (and A_u).
-
-    metrics.json gives the limit that decided the verdict; when it is A_r, the A_u it exceeded is
-    read from the verdict's reason ("A_u = 0.225").
-    """
+    """The DIN 4150-2 lines of a receiver's verdict: A_u, and A_r when KB_FTr decided (guide_values)."""
     v = verdict(receiver, "din4150_2")
-    if not v or not is_number(v.get("limit")):
+    if not v:
         return []
-    if v.get("quantity") == "KB_Fmax":
-        return [(v["limit"], f"A_u = {v['limit']:.3g}")]
-    lines = [(v["limit"], f"A_r = {v['limit']:.3g} (for KB_FTr)")]
-    match = re.search(r"A_u = ([0-9.eE+-]+)", v.get("reason", ""))
-    if match:
-        lines.insert(0, (float(match.group(1)), f"A_u = {float(match.group(1)):.3g}"))
+    guide = v.get("guide_values", {})
+    lines = []
+    if is_number(guide.get("A_u")):
+        lines.append((guide["A_u"], f"A_u = {guide['A_u']:.3g}"))
+    if v.get("quantity") == "KB_FTr" and is_number(guide.get("A_r")):
+        lines.append((guide["A_r"], f"A_r = {guide['A_r']:.3g} (for KB_FTr)"))
     return lines
 
 
@@ -377,6 +372,32 @@ def ppv_distance_section(data: RunFolder, figures: FigureWriter) -> Section:
     caption = ("Peak particle velocity against the distance |y| from the track centre line, vector sum and "
                f"components (metrics.json).{fit_text}")
     return Section("fig-ppv", "PPV against distance", figures.save(fig, "ppv_distance", caption))
+
+
+def judged_frequency(receiver: dict, component: str) -> float:
+    """The dominant frequency DIN 4150-3 judges a component at: the lower of spectrum peak and zero crossing."""
+    f = receiver.get("f_dom_hz", {}).get(component, {})
+    values = [x for x in (f.get("spectrum_peak"), f.get("zero_crossing")) if is_number(x)]
+    return min(values) if values else math.nan
+
+
+def din4150_3_section(data: RunFolder, figures: FigureWriter) -> Section:
+    """PPV of each component against its dominant frequency over the DIN 4150-3 foundation guideline."""
+    receivers = metric_receivers(data)
+    curves = [verdict(r, "din4150_3_foundation") for r in receivers]
+    curve = next((v["limit_curve"] for v in curves if v and "limit_curve" in v), None)
+    if curve is None:
+        return Section("fig-din4150-3", "DIN 4150-3 foundation guideline",
+                       note("metrics.json has no DIN 4150-3 foundation verdict with its guideline: no figure."))
+    points = {r.get("name", "?"): {c: (judged_frequency(r, c), r.get("ppv_m_per_s", {}).get(c)) for c in COMPONENTS}
+              for r in receivers}
+    building_class = data.metrics.get("options", {}).get("building_class", "?")
+    fig = rf.din4150_3_figure(points, curve)
+    caption = (f"PPV of each component against its dominant frequency (metrics.json; the lower of the "
+               f"spectrum peak and the zero-crossing frequency, as the verdict uses) and the DIN 4150-3 short-term foundation guideline of building class {building_class}. "
+               f"The receivers are in the free field: the points indicate, not measure, the foundation "
+               f"values of a building there.")
+    return Section("fig-din4150-3", "DIN 4150-3 foundation guideline", figures.save(fig, "din4150_3", caption))
 
 
 def sleepers_near_defect(data: RunFolder, count: int = 5) -> list[int]:
@@ -455,10 +476,11 @@ def calibration_figures(data: RunFolder, figures: FigureWriter) -> Section | Non
             parts.append(figures.save(rf.receptance_fit_figure(f, measured, fitted), "receptance_fit", caption))
         elif fit.get("kind") == "soil" and "distance_m" in curves:
             caption = (f"Falling-weight PPV against distance: measured ({fit.get('measurement', '?')}) against the "
-                       f"fitted layered-halfspace model, with a power law fitted to the measurement ({relative}).")
+                       f"fitted layered-halfspace model, per component, with a power law fitted to each measured "
+                       f"component ({relative}).")
             fig = rf.ppv_fit_figure(np.array(curves["distance_m"], float),
                                     np.array(curves["measured_ppv_m_per_s"], float),
-                                    np.array(curves["fitted_ppv_m_per_s"], float))
+                                    np.array(curves["fitted_ppv_m_per_s"], float), curves.get("component"))
             parts.append(figures.save(fig, "ppv_fit", caption))
         else:
             parts.append(note(f"{relative}: no curves of a track or soil fit to draw."))
@@ -500,6 +522,7 @@ def figures_section(data: RunFolder, figures: FigureWriter) -> Section:
                 (third_octave_figures, "fig-bands", "One-third-octave levels"),
                 (kb_f_figure_section, "fig-kb", "KB_F(t)"),
                 (ppv_distance_section, "fig-ppv", "PPV against distance"),
+                (din4150_3_section, "fig-din4150-3", "DIN 4150-3 foundation guideline"),
                 (vehicle_track_figures, "fig-track", "Vehicle and track"),
                 (calibration_figures, "fig-calibration", "Calibration")]
     subsections = [guarded(builder, data, figures, anchor, title) for builder, anchor, title in builders]

@@ -129,6 +129,32 @@ def ppv_distance_figure(distance_m: np.ndarray, ppv: dict[str, np.ndarray]):
     return fig, fit
 
 
+def din4150_3_figure(points: dict[str, dict[str, tuple]], curve: dict):
+    """PPV [mm/s] against dominant frequency [Hz] per receiver and component, over the guideline curve.
+
+    points: receiver -> component -> (f_dom [Hz], PPV [m/s]); curve: {"frequency_hz": [...], "limit": [m/s]},
+    linear between the corners and constant beyond the last one.
+    """
+    fig, axes = new_figure(1, 1, height_per_row=3.8, width=7.5)
+    ax = axes[0][0]
+    f = list(curve["frequency_hz"]) + [max(315.0, 2 * curve["frequency_hz"][-1])]
+    v = [1e3 * x for x in curve["limit"]] + [1e3 * curve["limit"][-1]]
+    ax.plot(f, v, "r-", linewidth=1.5, label="DIN 4150-3 foundation guideline")
+    markers = "osD^v<>p*h"
+    for i, (name, by_component) in enumerate(points.items()):
+        for c, (frequency, ppv) in by_component.items():
+            if isinstance(frequency, (int, float)) and isinstance(ppv, (int, float)) and frequency > 0 and ppv > 0:
+                ax.plot(frequency, 1e3 * ppv, linestyle="none", marker=markers[i % len(markers)],
+                        color=COMPONENT_COLOURS[c], label=f"{name} v{c}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(1.0, f[-1])
+    ax.set_xlabel("dominant frequency [Hz]")
+    ax.set_ylabel("PPV [mm/s]")
+    legend(ax, loc="lower right", fontsize="small", ncol=2)
+    return fig
+
+
 def sleeper_force_figure(time_s: np.ndarray, forces: dict[str, np.ndarray], defect_times_s: list[float]):
     """Forces of the sleepers near the defect on the soil [kN, downward positive] against time."""
     fig, axes = new_figure(1, 1, height_per_row=3.6)
@@ -215,19 +241,29 @@ def receptance_fit_figure(frequency_hz: np.ndarray, measured: np.ndarray, fitted
     return fig
 
 
-def ppv_fit_figure(distance_m: np.ndarray, measured: np.ndarray, fitted: np.ndarray):
-    """Falling-weight PPV against distance, measured against the fitted model, log-log, with a power law."""
+def ppv_fit_figure(distance_m: np.ndarray, measured: np.ndarray, fitted: np.ndarray,
+                   component: list[str] | None = None):
+    """Falling-weight PPV against distance, measured against the fitted model, log-log, one curve per
+    component (fit.json's "component": z vertical, x radial, v vector sum), with a power law per component.
+    """
     fig, axes = new_figure(1, 1, height_per_row=3.8, width=7.5)
     ax = axes[0][0]
-    ax.loglog(distance_m, 1e3 * measured, "o", color="#7f7f7f", label="measured")
-    order = np.argsort(distance_m)
-    ax.loglog(distance_m[order], 1e3 * fitted[order], "-", color="#b3261e", marker=".", label="fitted model")
-    fit = power_law_fit(distance_m, 1e3 * measured)
-    if fit is not None:
-        r = np.geomspace(distance_m.min() * 0.8, distance_m.max() * 1.25, 50)
-        ax.loglog(r, fit[0] * r ** (-fit[1]), "k--", linewidth=0.9,
-                  label=f"power law ${fit[0]:.3g}\\,r^{{-{fit[1]:.3g}}}$ mm/s")
+    codes = list(component) if component is not None and len(component) == len(distance_m) else ["z"] * len(distance_m)
+    names = {"z": "vertical", "x": "radial", "v": "vector sum"}
+    for code in dict.fromkeys(codes):
+        rows = np.array([c == code for c in codes])
+        colour = COMPONENT_COLOURS.get(code, "#000000")
+        r_m, meas, fit_v = distance_m[rows], measured[rows], fitted[rows]
+        order = np.argsort(r_m)
+        label = names.get(code, code)
+        ax.loglog(r_m, 1e3 * meas, "o", color=colour, alpha=0.6, label=f"measured, {label}")
+        ax.loglog(r_m[order], 1e3 * fit_v[order], "-", color=colour, marker=".", label=f"fitted model, {label}")
+        law = power_law_fit(r_m, 1e3 * meas)
+        if law is not None:
+            r = np.geomspace(r_m.min() * 0.8, r_m.max() * 1.25, 50)
+            ax.loglog(r, law[0] * r ** (-law[1]), "--", color=colour, linewidth=0.9,
+                      label=f"power law ${law[0]:.3g}\\,r^{{-{law[1]:.3g}}}$ mm/s")
     ax.set_xlabel("distance [m]")
     ax.set_ylabel("PPV [mm/s]")
-    legend(ax, loc="upper right")
+    legend(ax, loc="upper right", fontsize="small")
     return fig

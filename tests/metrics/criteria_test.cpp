@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "railvib/metrics/levels.hpp"
@@ -23,6 +24,12 @@ TEST(Din4150Part2, ResidentialNightUrbanSurfaceRailPassesOnAu) {
   EXPECT_DOUBLE_EQ(v.limit, 0.15);
   EXPECT_DOUBLE_EQ(v.value, 0.13);
   EXPECT_THAT(v.reason, HasSubstr("passes on A_u"));
+  // The guide values for criterion lines: after the factor 1.5, A_o left out (no verdict on rail).
+  ASSERT_EQ(v.guide_values.size(), 2u);
+  EXPECT_EQ(v.guide_values[0].first, "A_u");
+  EXPECT_DOUBLE_EQ(v.guide_values[0].second, 0.15);
+  EXPECT_EQ(v.guide_values[1].first, "A_r");
+  EXPECT_DOUBLE_EQ(v.guide_values[1].second, 0.075);
 }
 
 TEST(Din4150Part2, RailwayRulesFallBackToArAndIgnoreAo) {
@@ -50,6 +57,10 @@ TEST(Din4150Part2, GeneralRuleUsesAo) {
   EXPECT_TRUE(din4150_2_verdict(0.1, 0.01, 4, AssessmentPeriod::day).passes);
   EXPECT_TRUE(din4150_2_verdict(1.0, 0.05, 4, AssessmentPeriod::day).passes);  // A_r = 0.07
   EXPECT_FALSE(din4150_2_verdict(1.0, 0.08, 4, AssessmentPeriod::day).passes);
+  ASSERT_EQ(fails.guide_values.size(), 3u);  // A_u, A_o, A_r of area 4 by day
+  EXPECT_DOUBLE_EQ(fails.guide_values[0].second, 0.15);
+  EXPECT_DOUBLE_EQ(fails.guide_values[1].second, 3.0);
+  EXPECT_DOUBLE_EQ(fails.guide_values[2].second, 0.07);
 }
 
 TEST(Din4150Part2, Table1GuideValues) {
@@ -95,6 +106,13 @@ TEST(Din4150Part3, FoundationVerdictJudgesTheWorstComponent) {
   EXPECT_EQ(v.quantity, "PPV_z");
   EXPECT_DOUBLE_EQ(v.limit, 0.0075);
   EXPECT_TRUE(din4150_3_foundation_verdict({4e-3, 1e-3, 7e-3}, {8.0, 12.0, 20.0}, 2).passes);
+  // The guideline as corner points for the PPV-f plot; linear between them it gives the limit.
+  ASSERT_EQ(v.limit_curve.size(), 4u);
+  const std::array<double, 4> corners_mm{5, 5, 15, 20};  // class 2 at 1, 10, 50, 100 Hz
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(v.limit_curve[i][1], 1e-3 * corners_mm[i], 1e-15);
+  const auto& [f10, v10] = v.limit_curve[1];
+  const auto& [f50, v50] = v.limit_curve[2];
+  EXPECT_NEAR(v10 + (20.0 - f10) / (f50 - f10) * (v50 - v10), v.limit, 1e-15);
 }
 
 TEST(Fta, CriteriaByCategoryAndEventFrequency) {

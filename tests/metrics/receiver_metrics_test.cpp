@@ -259,6 +259,13 @@ TEST(MetricsFiles, WritesJsonAndCsvsWithReferencesInTheKeys) {
   EXPECT_TRUE(j["standards"].contains("people_in_buildings"));
   EXPECT_EQ(r["verdicts"][0]["id"], "din4150_2");
   EXPECT_TRUE(r["verdicts"][0].contains("reason"));
+  // The guide values and the DIN 4150-3 curve, for the report's criterion lines.
+  EXPECT_DOUBLE_EQ(r["verdicts"][0]["guide_values"]["A_u"].get<double>(),
+                   metrics[1].verdicts[0].guide_values[0].second);
+  const auto& foundation = r["verdicts"][1];
+  EXPECT_EQ(foundation["id"], "din4150_3_foundation");
+  EXPECT_EQ(foundation["limit_curve"]["frequency_hz"].size(), 4u);
+  EXPECT_FALSE(r["verdicts"][2].contains("limit_curve"));
 
   const CsvTable third = read_csv(
       dir / "third_octave.csv",

@@ -51,11 +51,7 @@ struct CaseText {
 
 CaseText load_case_text(const std::string& case_file) {
   if (case_file.empty()) return {kDefaultCase, kDefaultCaseName, fs::current_path()};
-  std::ifstream in(case_file, std::ios::binary);
-  if (!in) throw InvalidInput(fmt::format("{}: cannot open the case file", case_file));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return {buffer.str(), case_file, fs::absolute(case_file).parent_path()};
+  return {read_text_file(case_file), case_file, fs::absolute(case_file).parent_path()};
 }
 
 std::string utc_now() {

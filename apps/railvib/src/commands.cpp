@@ -8,8 +8,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <optional>
+#include <sstream>
 
 #include "default_case.hpp"
 #include "git_revision.hpp"
@@ -215,6 +217,18 @@ soil::Footprint validation_footprint(const HalfspaceBlock& block) {
 }
 
 }  // namespace
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput(fmt::format("{}: cannot open the file", path.string()));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+std::string case_text_or_default(const std::string& case_file) {
+  return case_file.empty() ? std::string(kDefaultCase) : read_text_file(case_file);
+}
 
 void skip_case_blocks(CaseTable& root) {
   for (const char* b : kTrackBlocks) root.skip(b);

@@ -2,6 +2,7 @@
 // exceptions and are mapped to exit codes in main (InvalidInput 2, others 1).
 #pragma once
 
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -10,6 +11,11 @@ class CaseTable;
 }
 
 namespace railvib::app {
+
+/// The whole text of a file (std::ios::binary); InvalidInput naming the file when it cannot be opened.
+[[nodiscard]] std::string read_text_file(const std::filesystem::path& path);
+/// The text of a case file, or the embedded default case for an empty name.
+[[nodiscard]] std::string case_text_or_default(const std::string& case_file);
 
 /// Marks every top-level block a railvib command reads as known, for a command that reads only
 /// some of them (reject_unknown_keys then catches misspelt blocks only).

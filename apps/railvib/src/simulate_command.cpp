@@ -58,14 +58,6 @@ nlohmann::json json_file_or_null(const fs::path& path) {
   }
 }
 
-std::string case_text(const std::string& case_file) {
-  if (case_file.empty()) return kDefaultCase;
-  std::ifstream in(case_file, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 /// The soil and receivers as the soil stage used them, for run.json.
 nlohmann::json resolved_soil(const WholeCase& c, const std::string& method) {
   nlohmann::json layers = nlohmann::json::array();
@@ -120,7 +112,7 @@ void write_run_json(const SimulateArgs& args, const WholeCase& c, const std::vec
   resolved["soil"] = resolved_soil(c, args.soil_method);
   resolved["soil"]["fe_summary"] = json_file_or_null(dir / "soil" / "summary.json");
   j["resolved_case"] = resolved;
-  j["case_text"] = case_text(args.case_file);
+  j["case_text"] = case_text_or_default(args.case_file);
   write_file_atomically(dir / "run.json", [&](std::ostream& o) { o << j.dump(2) << '\n'; });
 }
 

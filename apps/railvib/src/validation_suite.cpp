@@ -43,14 +43,6 @@ using validation::FigureSpec;
 
 namespace {
 
-std::string text_of(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput(fmt::format("{}: cannot open the file", path.string()));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
-}
-
 void write_text(const fs::path& path, const std::string& text) {
   write_file_atomically(path, [&](std::ostream& o) { o << text; });
 }
@@ -173,7 +165,7 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   const fs::path dir = suite_dir / report.folder;
   fs::create_directories(dir);
   const std::string name = case_file.empty() ? kDefaultCaseName : case_file;
-  const std::string original = case_file.empty() ? std::string(kDefaultCase) : text_of(case_file);
+  const std::string original = case_text_or_default(case_file);
   // Both soil methods band-limited alike: the FE keeps its loads flat to f_max and rolls them off
   // to 1.25 f_max, the halfspace method's filter at the band limit 1.25 f_max
   // (soil::load_band_limit_hz). The shipped case is so (80 and 100 Hz: flat over the whole
@@ -259,7 +251,7 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
     throw NumericalError("tram: the 2.4 s track run failed");
   const CsvTable long_run = read_csv(dir / "track_long" / "vehicle.csv",
                                      {"time_s", "front_wheel_az_m_per_s2", "carbody_az_m_per_s2"});
-  const nlohmann::json summary = nlohmann::json::parse(text_of(dir / "track_long" / "summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(read_text_file(dir / "track_long" / "summary.json"));
   const auto modes = summary["vehicle_modes_hz"].get<std::vector<double>>();  // bounce, bogie bounce, pitch
   const double bounce = modes.front(), pitch = modes.back();
   const double dt_long = long_run.column("time_s")[1] - long_run.column("time_s")[0];
@@ -411,7 +403,7 @@ CaseReport run_calibration_case(const fs::path& suite_dir) {
   track.receptance_file = (dir / "track" / "data" / "receptance.csv").string();
   track.out_file = (dir / "track" / "calibrated.toml").string();
   if (run_calibrate_track(track) != 0) throw NumericalError("calibration: calibrate track failed");
-  const std::string track_cal = text_of(dir / "track" / "calibrated.toml");
+  const std::string track_cal = read_text_file(dir / "track" / "calibrated.toml");
   for (const char* k : track_keys) {
     const bool damping = std::string(k).find("damping") != std::string::npos;
     report.criteria.push_back(validation::ratio_within(
@@ -440,7 +432,7 @@ CaseReport run_calibration_case(const fs::path& suite_dir) {
   soil.out_file = (dir / "soil" / "calibrated.toml").string();
   if (run_calibrate_soil(soil) != 0) throw NumericalError("calibration: calibrate soil failed");
   CaseDocument calibrated =
-      CaseDocument::parse_string(text_of(dir / "soil" / "calibrated.toml"), "calibrated.toml");
+      CaseDocument::parse_string(read_text_file(dir / "soil" / "calibrated.toml"), "calibrated.toml");
   CaseTable calibrated_root = calibrated.root();
   const auto fitted = read_soil_layers(calibrated_root);
   report.criteria.push_back(

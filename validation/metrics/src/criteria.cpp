@@ -49,7 +49,8 @@ Din4150Part2GuideValues din4150_2_guide_values(int area, AssessmentPeriod period
 
 Verdict din4150_2_verdict(double kb_fmax, double kb_ftr, int area, AssessmentPeriod period) {
   const auto g = din4150_2_guide_values(area, period);
-  Verdict v{"din4150_2", kDin4150Part2, "KB_Fmax", kb_fmax, g.a_u, "-", true, ""};
+  Verdict v{"din4150_2", kDin4150Part2, "KB_Fmax", kb_fmax, g.a_u, "-", true, "", {}, {}};
+  v.guide_values = {{"A_u", g.a_u}, {"A_o", g.a_o}, {"A_r", g.a_r}};
   const std::string where = fmt::format("area {}, {}", area, to_string(period));
   if (kb_fmax <= g.a_u) {
     v.reason = fmt::format("KB_Fmax = {:.3g} <= A_u = {:.3g} ({}): passes on A_u", kb_fmax, g.a_u, where);
@@ -80,7 +81,8 @@ Verdict din4150_2_railway_verdict(double kb_fmax, double kb_ftr, int area, Asses
                   urban_surface_rail
                       ? fmt::format(", urban surface rail: A_u {:.3g} x 1.5, A_r {:.3g} x 1.5", g.a_u, g.a_r)
                       : std::string());
-  Verdict v{"din4150_2", kDin4150Part2, "KB_Fmax", kb_fmax, a_u, "-", true, ""};
+  Verdict v{"din4150_2", kDin4150Part2, "KB_Fmax", kb_fmax, a_u, "-", true, "", {}, {}};
+  v.guide_values = {{"A_u", a_u}, {"A_r", a_r}};  // A_o gives no verdict under the railway rules
   if (kb_fmax <= a_u) {
     v.reason = fmt::format("KB_Fmax = {:.3g} <= A_u = {:.3g} ({}): passes on A_u", kb_fmax, a_u, where);
   } else {
@@ -155,7 +157,11 @@ Verdict din4150_3_foundation_verdict(const std::array<double, 3>& ppv_m_per_s,
             limit,
             "m/s",
             ppv_m_per_s[worst] <= limit,
-            ""};
+            "",
+            {},
+            {}};
+  for (const double f_hz : {1.0, 10.0, 50.0, 100.0})
+    v.limit_curve.push_back({f_hz, din4150_3_foundation_guideline_m_per_s(building_class, f_hz)});
   v.reason = fmt::format(
       "PPV_{} = {:.3g} mm/s {} {:.3g} mm/s, the short-term foundation guideline of class {} at f_dom = "
       "{:.3g} Hz "
@@ -174,7 +180,9 @@ Verdict din4150_3_top_floor_verdict(double horizontal_ppv_m_per_s, int building_
             limit,
             "m/s",
             horizontal_ppv_m_per_s <= limit,
-            ""};
+            "",
+            {},
+            {}};
   v.reason = fmt::format(
       "larger horizontal PPV = {:.3g} mm/s {} {:.3g} mm/s, the short-term top-floor guideline of class {} "
       "(free-field value as an indicator): {}",
@@ -192,7 +200,9 @@ Verdict din4150_3_long_term_verdict(double horizontal_ppv_m_per_s, int building_
             limit,
             "m/s",
             horizontal_ppv_m_per_s <= limit,
-            ""};
+            "",
+            {},
+            {}};
   v.reason = fmt::format(
       "larger horizontal PPV = {:.3g} mm/s {} {:.3g} mm/s, the long-term top-floor guideline of class {} "
       "(Table 3; free-field value as an indicator): {}",
@@ -224,7 +234,7 @@ double fta_vibration_criterion_vdb(int category, FtaEventFrequency frequency) {
 Verdict fta_verdict(double max_1s_rms_m_per_s, int category, FtaEventFrequency frequency) {
   const double level = velocity_level_db(max_1s_rms_m_per_s, kReferenceVelocityVdb_m_per_s);
   const double limit = fta_vibration_criterion_vdb(category, frequency);
-  Verdict v{"fta", kFta, "Lv_1s_max", level, limit, "VdB re 1 micro-in/s", level <= limit, ""};
+  Verdict v{"fta", kFta, "Lv_1s_max", level, limit, "VdB re 1 micro-in/s", level <= limit, "", {}, {}};
   v.reason = fmt::format(
       "largest 1 s running-RMS level {:.1f} VdB {} {:.0f} VdB, the ground-borne vibration criterion "
       "of category {} for {} events{}: {}",
@@ -255,7 +265,7 @@ Verdict bs6472_1_verdict(double period_vdv_m_per_s1_75, AssessmentPeriod period)
                          : x <= possible ? "adverse comment possible"
                          : x <= probable ? "adverse comment probable"
                                          : "adverse comment very likely";
-  Verdict v{"bs6472_1", kBs6472, "VDV_period", x, low, "m/s^1.75", x <= low, ""};
+  Verdict v{"bs6472_1", kBs6472, "VDV_period", x, low, "m/s^1.75", x <= low, "", {}, {}};
   v.reason = fmt::format(
       "VDV over the {} ({} h) = {:.3g} m/s^1.75 {} {:.3g}, the top of the low-probability range: {}; {}",
       to_string(period), day ? 16 : 8, x, v.passes ? "<=" : ">", low, category,

@@ -184,14 +184,28 @@ json receiver_json(const ReceiverMetrics& m) {
 
   json verdicts = json::array();
   for (const auto& v : m.verdicts) {
-    verdicts.push_back({{"id", v.id},
-                        {"standard", v.standard},
-                        {"quantity", v.quantity},
-                        {"value", number(v.value)},
-                        {"limit", number(v.limit)},
-                        {"unit", v.unit},
-                        {"passes", v.passes},
-                        {"reason", v.reason}});
+    json entry = {{"id", v.id},
+                  {"standard", v.standard},
+                  {"quantity", v.quantity},
+                  {"value", number(v.value)},
+                  {"limit", number(v.limit)},
+                  {"unit", v.unit},
+                  {"passes", v.passes},
+                  {"reason", v.reason}};
+    if (!v.guide_values.empty()) {
+      json guide = json::object();
+      for (const auto& [name, value] : v.guide_values) guide[name] = number(value);
+      entry["guide_values"] = guide;
+    }
+    if (!v.limit_curve.empty()) {
+      json frequency = json::array(), limit = json::array();
+      for (const auto& [f_hz, value] : v.limit_curve) {
+        frequency.push_back(f_hz);
+        limit.push_back(number(value));
+      }
+      entry["limit_curve"] = {{"frequency_hz", frequency}, {"limit", limit}};
+    }
+    verdicts.push_back(entry);
   }
   r["verdicts"] = verdicts;
   return r;

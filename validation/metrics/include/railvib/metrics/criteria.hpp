@@ -43,6 +43,8 @@
 
 #include <array>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "railvib/metrics/kb.hpp"
 
@@ -58,6 +60,12 @@ struct Verdict {
   std::string unit;      ///< "-", "m/s", "dB re 1 µin/s", "m/s^1.75"
   bool passes = false;
   std::string reason;  ///< one line: the comparison and the rule applied
+  /// The rule's guide values by name [unit], e.g. DIN 4150-2 {"A_u", 0.3}, {"A_o", 6}, {"A_r", 0.15}
+  /// (after the urban surface rail factor) for criterion lines in plots.
+  std::vector<std::pair<std::string, double>> guide_values;
+  /// A frequency-dependent limit as corner points (frequency [Hz], limit [unit]), linear between
+  /// them and constant beyond the last (DIN 4150-3 foundation); empty for a single limit.
+  std::vector<std::array<double, 2>> limit_curve;
 };
 
 // --- DIN 4150-2 -------------------------------------------------------------------------------
