@@ -218,7 +218,7 @@ def known_limits_section(source_root: Path, extra: list[str] | None = None) -> S
 
 
 def run_limits(folder: Path, run: dict) -> list[str]:
-    """Limits this run shows: contact lost or pulled, wheels not reaching the defect."""
+    """Limits this run shows: contact lost or pulled, wheels not reaching the defect, a band-limited soil response."""
     summary = read_json(folder / "track/summary.json") or {}
     out = []
     for wheel, low in zip(summary.get("wheels", ["front", "rear"]), summary.get("min_contact_force_n", [])):
@@ -233,6 +233,17 @@ def run_limits(folder: Path, run: dict) -> list[str]:
     for wheel, t in zip(summary.get("wheels", ["front", "rear"]), summary.get("defect_times_s", [])):
         if is_number(t) and not 0.0 <= t <= duration:
             out.append(f"The {wheel} wheel does not reach the defect within the {duration} s record.")
+    band = run.get("band_limit") or {}
+    if band.get("band_limited") is True:
+        shares = band.get("rolloff_energy_share", {})
+        worst = max(shares.items(), key=lambda item: item[1].get("share", 0.0), default=None)
+        low, high = band.get("rolloff_hz", [math.nan, math.nan])
+        if worst is not None:
+            out.append(f"The soil response is band-limited: {100 * worst[1]['share']:.0f} % of {worst[0]} "
+                       f"v{worst[1].get('component', '?')}'s energy lies in the roll-off {low:.0f}–{high:.0f} Hz of "
+                       f"the soil method's band limit (threshold {100 * band.get('threshold_share', 0.05):.0f} %). "
+                       f"Peak values (PPV, f_dom) depend on the band limit and are lower than converged ones; "
+                       f"the one-third-octave levels below {low:.0f} Hz are not affected (run.json, band_limit).")
     return out
 
 

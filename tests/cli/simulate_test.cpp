@@ -45,6 +45,13 @@ TEST(Simulate, TheEmbeddedCaseRunsTheWholeChainIntoOneFolder) {
               1e-4);  // 30 km/h, as the case writes it (8.3333 m/s)
   EXPECT_EQ(run_json["resolved_case"]["soil"]["receivers"].size(), 4u);
   EXPECT_THAT(run_json["case_text"].get<std::string>(), HasSubstr("[[soil.layers]]"));
+  // The shipped case's soil response is cut by its 100 Hz band limit (25-41 % of the energy in the
+  // 80-100 Hz roll-off; at 300 Hz 1.2 %): flagged in run.json and warned about.
+  const auto& band = run_json["band_limit"];
+  EXPECT_DOUBLE_EQ(band["band_limit_hz"].get<double>(), 100.0);
+  EXPECT_TRUE(band["band_limited"].get<bool>());
+  EXPECT_GT(band["rolloff_energy_share"]["R2"]["share"].get<double>(), 0.15);
+  EXPECT_THAT(r.out + r.err, HasSubstr("band-limited"));
   // The ground velocity at every receiver of the case, z up.
   const CsvTable v =
       read_csv(dir / "run" / "soil" / "receivers.csv",

@@ -9,6 +9,7 @@ railvib_add_test(metrics_tests
     kb_test.cpp
     criteria_test.cpp
     peak_test.cpp
+    band_limit_test.cpp
     receiver_metrics_test.cpp
   LIBS railvib::metrics railvib::common nlohmann_json::nlohmann_json GTest::gmock
   LABELS unit

@@ -6,6 +6,7 @@
 railvib_add_library(metrics
   SOURCES
     src/assessment_options.cpp
+    src/band_limit.cpp
     src/criteria.cpp
     src/kb.cpp
     src/levels.cpp

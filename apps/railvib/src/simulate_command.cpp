@@ -27,6 +27,8 @@
 #include "git_revision.hpp"
 #include "railvib/common/csv.hpp"
 #include "railvib/common/errors.hpp"
+#include "railvib/metrics/band_limit.hpp"
+#include "railvib/metrics/receivers_csv.hpp"
 #include "whole_case.hpp"
 
 namespace railvib::app {
@@ -79,8 +81,44 @@ nlohmann::json resolved_soil(const WholeCase& c, const std::string& method) {
   return {{"method", method}, {"layers", layers}, {"receivers", receivers}};
 }
 
+/// The soil stage's band limit f_B [Hz]: the halfspace synthesis rolls off to halfspace.fmax_hz,
+/// the FE's load filter to 1.25 soil_fe.fmax_hz.
+double soil_band_limit_hz(const WholeCase& c, const std::string& method) {
+  return method == "fe" ? soil::load_band_limit_hz(c.soil_fe) : c.halfspace->fmax_hz;
+}
+
+/// The band-limit check of the soil stage's receiver velocities for run.json (metrics/band_limit.hpp),
+/// with a warning naming the setting to raise when a receiver holds more than
+/// kBandLimitedRolloffShare of its energy in the roll-off [0.8 f_B, f_B].
+nlohmann::json band_limit_check(const WholeCase& c, const std::string& method, const fs::path& soil_dir) {
+  const double f_b = soil_band_limit_hz(c, method);
+  const auto shares =
+      metrics::rolloff_shares(metrics::read_receiver_records(soil_dir / "receivers.csv"), f_b);
+  nlohmann::json per_receiver = nlohmann::json::object();
+  const metrics::RolloffShare* worst = nullptr;
+  for (const auto& s : shares) {
+    per_receiver[s.receiver] = {{"component", std::string(1, s.component)}, {"share", s.share}};
+    if (!worst || s.share > worst->share) worst = &s;
+  }
+  const bool limited = worst && worst->share > metrics::kBandLimitedRolloffShare;
+  if (limited) {
+    spdlog::warn(
+        "the soil response is band-limited: {:.0f} % of {} v{}'s energy lies in the roll-off {:.0f}-{:.0f} "
+        "Hz "
+        "of the band limit; its PPV depends on the band limit (raise {} to converge it; docs/theory.md, "
+        "\"The band limit\")",
+        100.0 * worst->share, worst->receiver, worst->component, 0.8 * f_b, f_b,
+        method == "fe" ? "soil_fe.fmax_hz" : "halfspace.fmax_hz");
+  }
+  return {{"band_limit_hz", f_b},
+          {"rolloff_hz", {0.8 * f_b, f_b}},
+          {"threshold_share", metrics::kBandLimitedRolloffShare},
+          {"rolloff_energy_share", per_receiver},
+          {"band_limited", limited}};
+}
+
 void write_run_json(const SimulateArgs& args, const WholeCase& c, const std::vector<StageRecord>& stages,
-                    double wall_time_s) {
+                    double wall_time_s, const nlohmann::json& band_limit) {
   const fs::path dir(args.out_dir);
   nlohmann::json j;
   j["program"] = "railvib";
@@ -112,6 +150,7 @@ void write_run_json(const SimulateArgs& args, const WholeCase& c, const std::vec
   resolved["soil"] = resolved_soil(c, args.soil_method);
   resolved["soil"]["fe_summary"] = json_file_or_null(dir / "soil" / "summary.json");
   j["resolved_case"] = resolved;
+  j["band_limit"] = band_limit;
   j["case_text"] = case_text_or_default(args.case_file);
   write_file_atomically(dir / "run.json", [&](std::ostream& o) { o << j.dump(2) << '\n'; });
 }
@@ -166,6 +205,7 @@ int run_simulate(const SimulateArgs& args) {
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
+  nlohmann::json band_limit = nullptr;  // after the soil stage
   for (std::size_t i = 0; i < stages.size(); ++i) {
     StageRecord& stage = stages[i];
     spdlog::info("stage {}/{}: {} → {}", i + 1, stages.size(), stage.name, (dir / stage.folder).string());
@@ -177,18 +217,25 @@ int run_simulate(const SimulateArgs& args) {
       if (code != 0) throw NumericalError(fmt::format("the stage ended with exit code {}", code));
       stage.status = "done";
       spdlog::info("stage {}/{}: {} done in {:.1f} s", i + 1, stages.size(), stage.name, stage.wall_time_s);
+      if (stage.folder == "soil") {
+        try {
+          band_limit = band_limit_check(c, args.soil_method, dir / "soil");
+        } catch (const std::exception& e) {  // the metrics stage reports an unreadable file
+          band_limit = {{"error", e.what()}};
+        }
+      }
     } catch (const std::exception& e) {
       stage.wall_time_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - stage_start).count();
       stage.status = "failed";
       stage.message = e.what();
-      write_run_json(args, c, stages, elapsed());
+      write_run_json(args, c, stages, elapsed(), band_limit);
       spdlog::error("stage {}/{} ({}) failed; the outputs of the earlier stages are kept in {}", i + 1,
                     stages.size(), stage.name, args.out_dir);
       throw;
     }
   }
-  write_run_json(args, c, stages, elapsed());
+  write_run_json(args, c, stages, elapsed(), band_limit);
   spdlog::info("simulation complete in {:.1f} s: run.json, metrics.json, track/, soil/ in {}", elapsed(),
                args.out_dir);
   return 0;

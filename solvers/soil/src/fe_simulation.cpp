@@ -43,6 +43,18 @@ std::string domain_keys(const FeSoilOptions& o) {
   return fmt::format("soil_fe.mesh_file = \"{}\"", o.mesh_file.string());
 }
 
+/// The filter's precursor is searched over this many taper periods 1/W before t = 0 (W = 0.2 f_c,
+/// the width of low_pass_filtered's raised cosine). Its impulse response h(t) = (f₁ + f_c)
+/// sinc((f₁ + f_c) t) cos(πWt)/(1 − 4W²t²), f₁ = 0.8 f_c, decays like 1/(4πW²|t|³): at 2/W it is
+/// W/(32π · 1.8 f_c) = 1.1e-3 of h(0), and the precursor of a smoother load less (measured at
+/// f_c = 37.5 Hz: above 1e-3 of the peak from −0.155 s for the fe-halfspace case's 40 ms pulse,
+/// from −0.167 s for a step; the search spans 0.267 s).
+constexpr double kPrecursorSearchTaperPeriods = 2.0;
+/// The run starts where the precursor first exceeds this share of the largest filtered load: the
+/// cut left there is a step of at most 1e-3 of the peak. For the fe-halfspace pulse (f_c 37.5 Hz)
+/// it leaves 2e-7 of the load's energy above f_c (cut at t = 0 as before: 2.6e-3; at 1e-2: 2e-5).
+constexpr double kPrecursorTolerance = 1e-3;
+
 }  // namespace
 
 FeSoilOptions read_soil_fe_block(CaseTable& root, const std::filesystem::path& case_directory) {
@@ -100,6 +112,39 @@ FeSoilOptions read_soil_fe_block(CaseTable& root, const std::filesystem::path& c
 }
 
 double load_band_limit_hz(const FeSoilOptions& options) { return 1.25 * options.fmax_hz; }
+
+BandLimitedLoads band_limited_loads(const FeSoilOptions& options, const FeLoads& loads) {
+  RAILVIB_VERIFY(loads.dt_s > 0.0 && !loads.forces_n.empty(), "loads need dt_s > 0 and a force history");
+  constexpr double kTaperFraction = 0.2;  // as the halfspace synthesis (site_response.cpp)
+  const double cutoff_hz = std::min(load_band_limit_hz(options), 0.5 / loads.dt_s);
+  const auto search = static_cast<std::size_t>(
+      std::ceil(kPrecursorSearchTaperPeriods / (kTaperFraction * cutoff_hz * loads.dt_s)));
+  // Each history relative to its start, after `search` samples of 0 (the soil before t = 0):
+  // filtered so, the onset is band-limited too, and the samples before t = 0 hold the precursor.
+  BandLimitedLoads out;
+  out.dt_s = loads.dt_s;
+  double peak = 0.0;
+  for (const auto& f : loads.forces_n) {
+    std::vector<double> padded(search + f.size(), 0.0);
+    const double reference = loads.from_rest ? 0.0 : f.front();
+    for (std::size_t i = 0; i < f.size(); ++i) padded[search + i] = f[i] - reference;
+    out.forces_n.push_back(low_pass_filtered(padded, loads.dt_s, cutoff_hz, kTaperFraction));
+    for (double x : out.forces_n.back()) peak = std::max(peak, std::abs(x));
+  }
+  // The earliest sample of any history whose precursor exceeds the tolerance starts the run.
+  std::size_t first = search;
+  for (const auto& f : out.forces_n) {
+    for (std::size_t i = 0; i < first; ++i) {
+      if (std::abs(f[i]) > kPrecursorTolerance * peak) {
+        first = i;
+        break;
+      }
+    }
+  }
+  for (auto& f : out.forces_n) f.erase(f.begin(), f.begin() + static_cast<std::ptrdiff_t>(first));
+  out.lead_samples = search - first;
+  return out;
+}
 
 Mesh fe_soil_mesh(const std::vector<SoilLayer>& profile, const FeSoilOptions& o) {
   double slowest = std::numeric_limits<double>::infinity();
@@ -264,6 +309,8 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
   }
 
   const std::size_t samples = loads.forces_n.front().size();
+  for (const auto& f : loads.forces_n) RAILVIB_VERIFY(f.size() == samples, "force histories of one length");
+  RAILVIB_VERIFY(samples >= 2 && loads.dt_s > 0.0, "force histories need two samples and dt_s > 0");
   const double record = static_cast<double>(samples - 1) * loads.dt_s;
   const double duration = o.duration_s > 0.0 ? std::min(o.duration_s, record) : record;
   for (std::size_t i = 0; static_cast<double>(i) * loads.dt_s <= duration + 1e-12 && i < samples; ++i) {
@@ -277,31 +324,32 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
   // to 1.25 fmax (load_band_limit_hz): as the halfspace synthesis band-limits them at that band
   // limit, so that the two methods compare without a filter of their own. Above 1.25 fmax (6.4
   // elements per wavelength) the mesh resolves nothing: content there would only excite spurious
-  // mesh modes.
-  std::vector<std::vector<double>> filtered;
-  for (const auto& f : loads.forces_n) {
-    std::vector<double> relative(f.size());
-    const double reference = loads.from_rest ? 0.0 : f.front();
-    for (std::size_t i = 0; i < f.size(); ++i) relative[i] = f[i] - reference;
-    filtered.push_back(
-        low_pass_filtered(relative, loads.dt_s, std::min(load_band_limit_hz(o), 0.5 / loads.dt_s), 0.2));
-  }
-  // Force of footprint s at time t, linear between samples.
-  auto force_at = [&](std::size_t s, double t) {
-    const auto& f = filtered[s];
-    const double x = std::clamp(t / loads.dt_s, 0.0, static_cast<double>(samples - 1));
-    const auto i = std::min(static_cast<std::size_t>(x), samples - 2);
+  // mesh modes. The run starts from rest at t = −lead, the start of the filter's precursor.
+  const BandLimitedLoads filtered = band_limited_loads(o, loads);
+  const double lead = filtered.lead_s();
+  result.load_lead_s = lead;
+  const std::size_t applied = filtered.forces_n.front().size();
+  // Force of footprint s at the run's time τ = t + lead, linear between samples.
+  auto force_at = [&](std::size_t s, double tau) {
+    const auto& f = filtered.forces_n[s];
+    const double x = std::clamp(tau / loads.dt_s, 0.0, static_cast<double>(applied - 1));
+    const auto i = std::min(static_cast<std::size_t>(x), applied - 2);
     const double w = x - static_cast<double>(i);
     return (1.0 - w) * f[i] + w * f[i + 1];
   };
-  const long steps = static_cast<long>(std::ceil(duration / dt)) + 1;
+  const long steps = static_cast<long>(std::ceil((lead + duration) / dt)) + 1;
   Eigen::VectorXd force = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(k.dofs()));
+  // The samples are taken in the run's time τ = t + lead: sample i at τ = lead + t_i. At τ = 0 the
+  // soil is at rest, so v(0) = 0 and u(0) = 0 start the interpolation; without a lead they are
+  // sample 0 itself.
+  auto sample_time = [&](std::size_t i) { return lead + result.time_s[i]; };
+  const std::size_t first_sample = lead > 0.0 ? 0 : 1;
   std::vector<Eigen::Vector3d> previous(receivers.size(), Eigen::Vector3d::Zero());
-  double previous_time = 0.0;  // v^{−½} = 0 sits at t = −Δt/2; the record starts at rest
-  std::size_t next_sample = 1;
+  double previous_time = 0.0;
+  std::size_t next_sample = first_sample;
   std::vector<Eigen::Vector3d> previous_u(receivers.size(), Eigen::Vector3d::Zero());
-  double previous_u_time = 0.0;  // u⁰ = 0 at t = 0
-  std::size_t next_u_sample = 1;
+  double previous_u_time = 0.0;
+  std::size_t next_u_sample = first_sample;
   auto last_report = std::chrono::steady_clock::now();
   // Surface snapshots: the surface nodes and faces once, the fields at every interval.
   SurfaceSnapshot surface_template;
@@ -338,8 +386,8 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
             receiver_weights[j].weights[a] * solver.velocity().segment<3>(3 * receiver_weights[j].nodes[a]);
       }
     }
-    while (next_sample < result.time_s.size() && result.time_s[next_sample] <= t_half) {
-      const double w = (result.time_s[next_sample] - previous_time) / (t_half - previous_time);
+    while (next_sample < result.time_s.size() && sample_time(next_sample) <= t_half) {
+      const double w = (sample_time(next_sample) - previous_time) / (t_half - previous_time);
       for (std::size_t j = 0; j < receivers.size(); ++j) {
         const Eigen::Vector3d v = (1.0 - w) * previous[j] + w * current[j];
         for (int c = 0; c < 3; ++c)
@@ -357,8 +405,8 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
                         solver.displacement().segment<3>(3 * receiver_weights[j].nodes[a]);
       }
     }
-    while (next_u_sample < result.time_s.size() && result.time_s[next_u_sample] <= solver.time_s()) {
-      const double w = (result.time_s[next_u_sample] - previous_u_time) / (solver.time_s() - previous_u_time);
+    while (next_u_sample < result.time_s.size() && sample_time(next_u_sample) <= solver.time_s()) {
+      const double w = (sample_time(next_u_sample) - previous_u_time) / (solver.time_s() - previous_u_time);
       for (std::size_t j = 0; j < receivers.size(); ++j) {
         const Eigen::Vector3d u = (1.0 - w) * previous_u[j] + w * current_u[j];
         for (int c = 0; c < 3; ++c)
@@ -368,9 +416,10 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
     }
     previous_u = current_u;
     previous_u_time = solver.time_s();
-    if (o.snapshot_interval_s > 0.0 && solver.time_s() >= next_snapshot) {
+    const double time_s = solver.time_s() - lead;  // t of the record (negative during the lead)
+    if (o.snapshot_interval_s > 0.0 && time_s >= next_snapshot) {
       SurfaceSnapshot snap = surface_template;
-      snap.time_s = solver.time_s();
+      snap.time_s = time_s;
       for (auto node : snap.nodes) {
         const Eigen::Index d = 3 * node;
         snap.velocity_m_per_s.push_back(
@@ -380,7 +429,7 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
       }
       result.snapshots.push_back(std::move(snap));
       if (o.volume_snapshots && volume_snapshot) {
-        volume_snapshot(mesh, solver.time_s(), solver.displacement(), solver.velocity());
+        volume_snapshot(mesh, time_s, solver.displacement(), solver.velocity());
       }
       next_snapshot += o.snapshot_interval_s;
     }
@@ -388,7 +437,7 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
     if (progress && std::chrono::duration<double>(now - last_report).count() > 2.0) {
       last_report = now;
       const double elapsed = std::chrono::duration<double>(now - started).count();
-      progress({n + 1, steps, solver.time_s(), elapsed,
+      progress({n + 1, steps, time_s, elapsed,
                 elapsed / static_cast<double>(n + 1) * static_cast<double>(steps - n - 1)});
     }
   }

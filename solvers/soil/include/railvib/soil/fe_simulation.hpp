@@ -4,12 +4,13 @@
 // buried, interpolated in their element) sampled at the load record's times.
 //
 // Sleeper loads are taken relative to their first sample (the soil is in equilibrium under the
-// initial load); validation loads act from rest. Both are low-pass filtered at f_max (zero-phase
-// FFT filter, raised-cosine taper over the top 20 %), the band the mesh resolves, as the
-// halfspace synthesis band-limits them. The truncation carries Lysmer dashpots and, optionally,
-// the condensed infinite elements that give it the far field's static stiffness (without them a
-// held load creeps; reference/infinite-elements-and-boundaries.md §2.3, options c and b).
-// Material damping is Rayleigh damping fitted to each layer's β on [f_max/10, f_max].
+// initial load); validation loads act from rest. Both are zero before t = 0 and are low-pass
+// filtered there at 1.25 f_max (zero-phase FFT filter, raised-cosine taper over the top 20 %), the
+// band the mesh resolves, as the halfspace synthesis band-limits them; the run starts early enough
+// before t = 0 to apply the filter's precursor (band_limited_loads). The truncation carries Lysmer dashpots
+// and, optionally, the condensed infinite elements that give it the far field's static stiffness (without
+// them a held load creeps; reference/infinite-elements-and-boundaries.md §2.3, options c and b). Material
+// damping is Rayleigh damping fitted to each layer's β on [f_max/10, f_max].
 #pragma once
 
 #include <filesystem>
@@ -65,7 +66,7 @@ struct FeSoilOptions {
                                                const std::filesystem::path& case_directory = ".");
 
 /// The band limit of the FE's load filter [Hz]: the loads are kept flat up to fmax_hz and rolled off
-/// by a raised cosine over the top 20 % of 1.25 fmax_hz (common/fft.hpp low_pass_filtered), the
+/// by a raised cosine over the top 20 % of 1.25 fmax_hz (band_limited_loads), the
 /// filter of the halfspace method (halfspace/site_response.hpp) with this band limit. The two soil
 /// methods then compare without further filtering.
 [[nodiscard]] double load_band_limit_hz(const FeSoilOptions& options);
@@ -84,9 +85,29 @@ struct FeLoads {
   std::vector<std::vector<double>> forces_n;
 };
 
+/// The loads as run_fe_soil applies them: each history relative to its first sample (or to 0 from
+/// rest), held at 0 before t = 0 (the soil at rest, or in equilibrium under the first sample, as
+/// the halfspace method takes it), low-pass filtered by low_pass_filtered (common/fft.hpp) at
+/// f_c = min(load_band_limit_hz, 1/(2Δt)). The filter is zero-phase, so it rings before the
+/// load's onset; the run starts where that precursor first exceeds 1e-3 of the largest filtered
+/// load (searched over 2/W = 10/f_c before t = 0, W = 0.2 f_c the filter's taper width), so that
+/// the FE is driven by the load the halfspace synthesis band-limits, not by one cut at t = 0. A cut
+/// onset is as broadband as the unfiltered load (the even extension of an earlier version hid the
+/// onset of a Hann pulse in its mirror image: the FE still saw the pulse's curvature jump at
+/// t = 0, half of the pulse's energy above f_c, and put 5–17 % of its velocity's energy there).
+struct BandLimitedLoads {
+  double dt_s = 0.0;
+  std::size_t lead_samples = 0;               ///< forces_n[s][i] acts at t = (i − lead_samples) Δt
+  std::vector<std::vector<double>> forces_n;  ///< [footprint][sample] [N], downward positive
+  /// The run's start before t = 0 [s]: lead_samples Δt.
+  [[nodiscard]] double lead_s() const { return static_cast<double>(lead_samples) * dt_s; }
+};
+[[nodiscard]] BandLimitedLoads band_limited_loads(const FeSoilOptions& options, const FeLoads& loads);
+
 struct FeProgress {
   long step = 0, steps = 0;
-  double time_s = 0.0, elapsed_s = 0.0, remaining_s = 0.0;
+  double time_s = 0.0;  ///< the run's time [s]; negative during the lead before t = 0
+  double elapsed_s = 0.0, remaining_s = 0.0;
 };
 
 struct FeRunResult {
@@ -100,7 +121,8 @@ struct FeRunResult {
   std::vector<RayleighCoefficients> rayleigh;  ///< per layer
   std::vector<SurfaceSnapshot> snapshots;      ///< at snapshot_interval_s (empty: none asked)
   Mesh mesh_used;                              ///< the mesh (for writing the snapshots)
-  long steps = 0;
+  long steps = 0;                              ///< time steps, the lead before t = 0 included
+  double load_lead_s = 0.0;                    ///< the run's start before t = 0 (band_limited_loads)
 };
 
 /// The state of the whole mesh at a snapshot instant (volume_snapshots).
