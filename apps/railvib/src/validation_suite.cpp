@@ -332,6 +332,32 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
       report.figures.push_back(b);
     }
   }
+  // Fig. 6 and 7 of the paper: the sleeper forces near the step and the motor acceleration, from
+  // the vehicle–track stage (the same for both soil methods).
+  FigureSpec forces;
+  forces.id = "tram_sleeper_forces";
+  forces.title = "Forces of the five sleepers nearest the step on the soil (s050 under the step)";
+  forces.csv = "tram/halfspace/track/sleeper_forces.csv";
+  forces.x = "time_s";
+  forces.y = {"s048_n", "s049_n", "s050_n", "s051_n", "s052_n"};
+  forces.labels = {"s048", "s049", "s050", "s051", "s052"};
+  forces.xlabel = "time [s]";
+  forces.ylabel = "sleeper force on the soil [N]";
+  forces.markers_x = defects;
+  forces.markers_label = "contact-force peaks (wheels on the step)";
+  report.figures.push_back(forces);
+  FigureSpec motor;
+  motor.id = "tram_motor_acceleration";
+  motor.title = "Motor (front wheel) vertical acceleration";
+  motor.csv = "tram/halfspace/track/vehicle.csv";
+  motor.x = "time_s";
+  motor.y = {"front_wheel_az_m_per_s2"};
+  motor.labels = {"motor"};
+  motor.xlabel = "time [s]";
+  motor.ylabel = "acceleration [m/s²]";
+  motor.markers_x = defects;
+  motor.markers_label = "contact-force peaks (wheels on the step)";
+  report.figures.push_back(motor);
   FigureSpec m;
   m.id = "tram_motor_spectrum";
   m.title = "Motor (front wheel) acceleration spectrum over 2.4 s";
