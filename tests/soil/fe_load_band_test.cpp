@@ -127,8 +127,8 @@ std::vector<std::vector<double>> fe_velocities(const std::vector<double>& applie
 TEST(FeSoilLoadBand, TheLoadIsBandLimitedFromItsOnset) {
   // The Hann pulse jumps in curvature at t = 0 and t = 40 ms (F'' = 2π² F/T² = 1.2e8 N/s²), so
   // that 0.52 % of its energy lies above f_c = 1.25 f_max = 37.5 Hz. Band-limited as zero before
-  // t = 0, and applied from the start of its precursor (above 1e-3 of the peak), measured 1.9e-7
-  // remain; the bound 1e-5 leaves a factor 50, and lies 260 times below the control's 2.6e-3
+  // t = 0, and applied from the start of its precursor (above 1e-3 of the peak), measured 2.4e-7
+  // remain; the bound 1e-5 leaves a factor 40, and lies 250 times below the control's 2.5e-3
   // (the pulse filtered as if mirrored before t = 0 and cut there: half the pulse's share, that
   // of its onset).
   constexpr double kMaxShare = 1e-5;
@@ -146,15 +146,16 @@ TEST(FeSoilLoadBand, TheLoadIsBandLimitedFromItsOnset) {
   EXPECT_LT(share, kMaxShare);
   EXPECT_GT(control, kMinControlShare);
   // The precursor search spans 2/W = 10/f_c = 0.267 s; the pulse's is above 1e-3 of the peak from
-  // −0.155 s (measured). The samples from t = 0 on follow.
+  // −0.156 s (measured). The samples from t = 0 on follow.
   EXPECT_GT(applied.lead_s(), 0.1);
   EXPECT_LE(applied.lead_s(), 10.0 / band_hz + kDtS);
   EXPECT_EQ(applied.forces_n.front().size(), applied.lead_samples + loads.forces_n.front().size());
 
   // A load that is band-limited already and at rest at both ends (a Gaussian of σ = 20 ms at
-  // 0.1 s: e^{−(2πfσ)²/2} < 1e-4 above 34 Hz, 3.7e-6 of the peak at the ends) needs no lead and
-  // passes unchanged to within what the filter removes of it (measured 1e-7 of the peak).
-  constexpr double kUnchanged = 1e-5;  // of the peak
+  // 0.1 s: its spectrum e^{−(2πfσ)²/2} of its value at 0 Hz is below 1e-4 above 34 Hz, and it is
+  // 3.7e-6 of its peak at the ends) needs no lead and passes unchanged but for what the taper
+  // takes between f_max = 30 Hz (8e-4) and f_c: measured 2.9e-5 of the peak; bound 1e-4.
+  constexpr double kUnchanged = 1e-4;  // of the peak
   const FeLoads smooth =
       disc_loads(history([](double t) { return kPeakN * std::exp(-0.5 * std::pow((t - 0.1) / 0.02, 2)); }));
   const BandLimitedLoads same = band_limited_loads(o, smooth);
@@ -220,7 +221,7 @@ TEST(FeSoilLoadBand, TheVelocityHasNoEnergyAboveTheLoadBandAndMatchesTheHalfspac
         distances[j], above / all, fe.load_lead_s, peak_a / peak_b, correlation);
     EXPECT_LT(above / all, kMaxShare) << "r = " << distances[j];
     if (distances[j] == 2.0) {
-      EXPECT_TRUE(test::is_close(peak_a / peak_b, 1.0, 0.0, kPeakTolerance));
+      EXPECT_TRUE(railvib::test::is_close(peak_a / peak_b, 1.0, 0.0, kPeakTolerance));
       EXPECT_GE(correlation, kMinCorrelation);
     }
   }
@@ -229,14 +230,14 @@ TEST(FeSoilLoadBand, TheVelocityHasNoEnergyAboveTheLoadBandAndMatchesTheHalfspac
 TEST(FeSoilLoadBand, ALoadCutAtItsOnsetPutsEnergyAboveTheBand) {
   // The cause, on one explicit loop (the model of run_fe_soil) driven two ways, the energy share
   // above the band taken over the whole run (lead included, so no record start cuts the
-  // response): by band_limited_loads (measured 0.03 % at 2 m, 0.41 % at 8 m) and by the pulse
-  // filtered as if mirrored before t = 0 and cut there (measured 5.8 % and 17 %). The FE
+  // response): by band_limited_loads (measured 0.04 % at 2 m, 0.38 % at 8 m) and by the pulse
+  // filtered as if mirrored before t = 0 and cut there (measured 5.7 % and 17 %). The FE
   // amplifies the cut onset's content between 45 and 110 Hz (3–6 elements per wavelength) 1.4–3.5
   // times over the halfspace's, but nothing above the band comes from elsewhere: not from the
   // output's interpolation (none here), nor a mode or the time step (a third of the step changes
   // the shares by < 0.01).
-  constexpr double kMaxShare = 0.01;         // band-limited: 2.4 × the measured 0.41 %
-  constexpr double kMinControlShare = 0.03;  // cut: half the measured 5.8 %
+  constexpr double kMaxShare = 0.01;         // band-limited: 2.6 × the measured 0.38 %
+  constexpr double kMinControlShare = 0.03;  // cut: half the measured 5.7 %
   const FeSoilOptions o = quick_options();
   const double band_hz = load_band_limit_hz(o);
   const FeLoads loads = disc_loads(hann_pulse());

@@ -17,6 +17,7 @@
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.hpp"
@@ -152,6 +153,24 @@ SpectralPeak spectral_peak(const std::vector<double>& v, double dt_s, double lo_
   }
   best.prominence = peak / std::max(at_lo, at_hi);
   return best;
+}
+
+/// A time-history figure of columns of one CSV against time_s, the wheels' instants on the step marked.
+FigureSpec time_history_figure(std::string id, std::string title, std::string csv, std::vector<std::string> y,
+                               std::vector<std::string> labels, std::string ylabel,
+                               const std::vector<double>& defect_times_s) {
+  FigureSpec f;
+  f.id = std::move(id);
+  f.title = std::move(title);
+  f.csv = std::move(csv);
+  f.x = "time_s";
+  f.y = std::move(y);
+  f.labels = std::move(labels);
+  f.xlabel = "time [s]";
+  f.ylabel = std::move(ylabel);
+  f.markers_x = defect_times_s;
+  f.markers_label = "contact-force peaks (wheels on the step)";
+  return f;
 }
 
 CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir, bool quick) {
@@ -303,20 +322,14 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   const std::vector<double> defects{t_front, t_rear};
   for (const std::string receiver : {"R2", "R8"}) {
     for (const char axis : {'z', 'y'}) {
-      FigureSpec f;
-      f.id = fmt::format("tram_{}_v{}", receiver, axis);
-      f.title = fmt::format("Ground velocity v_{} at {} ({} m from the track), both soil methods", axis,
-                            receiver, receiver.substr(1));
-      f.csv = "tram/ground_velocity.csv";
-      f.x = "time_s";
-      f.y = {fmt::format("{}_v{}_fe_m_per_s", receiver, axis),
-             fmt::format("{}_v{}_halfspace_m_per_s", receiver, axis)};
-      f.labels = {"3D FE", "layered halfspace"};
-      f.xlabel = "time [s]";
-      f.ylabel = "velocity [m/s]";
-      f.markers_x = defects;
-      f.markers_label = "contact-force peaks (wheels on the step)";
-      report.figures.push_back(f);
+      report.figures.push_back(time_history_figure(
+          fmt::format("tram_{}_v{}", receiver, axis),
+          fmt::format("Ground velocity v_{} at {} ({} m from the track), both soil methods", axis, receiver,
+                      receiver.substr(1)),
+          "tram/ground_velocity.csv",
+          {fmt::format("{}_v{}_fe_m_per_s", receiver, axis),
+           fmt::format("{}_v{}_halfspace_m_per_s", receiver, axis)},
+          {"3D FE", "layered halfspace"}, "velocity [m/s]", defects));
       FigureSpec b;
       b.id = fmt::format("tram_{}_v{}_third_octave", receiver, axis);
       b.title =
@@ -334,30 +347,14 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   }
   // Fig. 6 and 7 of the paper: the sleeper forces near the step and the motor acceleration, from
   // the vehicle–track stage (the same for both soil methods).
-  FigureSpec forces;
-  forces.id = "tram_sleeper_forces";
-  forces.title = "Forces of the five sleepers nearest the step on the soil (s050 under the step)";
-  forces.csv = "tram/halfspace/track/sleeper_forces.csv";
-  forces.x = "time_s";
-  forces.y = {"s048_n", "s049_n", "s050_n", "s051_n", "s052_n"};
-  forces.labels = {"s048", "s049", "s050", "s051", "s052"};
-  forces.xlabel = "time [s]";
-  forces.ylabel = "sleeper force on the soil [N]";
-  forces.markers_x = defects;
-  forces.markers_label = "contact-force peaks (wheels on the step)";
-  report.figures.push_back(forces);
-  FigureSpec motor;
-  motor.id = "tram_motor_acceleration";
-  motor.title = "Motor (front wheel) vertical acceleration";
-  motor.csv = "tram/halfspace/track/vehicle.csv";
-  motor.x = "time_s";
-  motor.y = {"front_wheel_az_m_per_s2"};
-  motor.labels = {"motor"};
-  motor.xlabel = "time [s]";
-  motor.ylabel = "acceleration [m/s²]";
-  motor.markers_x = defects;
-  motor.markers_label = "contact-force peaks (wheels on the step)";
-  report.figures.push_back(motor);
+  report.figures.push_back(time_history_figure(
+      "tram_sleeper_forces", "Forces of the five sleepers nearest the step on the soil (s050 under the step)",
+      "tram/halfspace/track/sleeper_forces.csv", {"s048_n", "s049_n", "s050_n", "s051_n", "s052_n"},
+      {"s048", "s049", "s050", "s051", "s052"}, "sleeper force on the soil [N]", defects));
+  report.figures.push_back(
+      time_history_figure("tram_motor_acceleration", "Motor (front wheel) vertical acceleration",
+                          "tram/halfspace/track/vehicle.csv", {"front_wheel_az_m_per_s2"}, {"motor"},
+                          "acceleration [m/s²]", defects));
   FigureSpec m;
   m.id = "tram_motor_spectrum";
   m.title = "Motor (front wheel) acceleration spectrum over 2.4 s";
