@@ -71,6 +71,11 @@ CaseReport run_falling_weight_case(const std::filesystem::path& suite_dir, bool 
   if (progress) progress(fmt::format("falling-weight: FE at {} Hz, {} receivers", fmax_hz, distances.size()));
   soil::FeSoilOptions options;
   options.fmax_hz = fmax_hz;
+  // The quick variant's coarser band is meshed finer: at 40 Hz and 8 elements per wavelength the
+  // FE's dispersion at the band's top lifted the PPV to 1.036 / 1.095 / 1.095 of the halfspace's
+  // (at the 10 % bound); at 12 it is 1.015-1.042, falling as h² (the element size stays above the
+  // full variant's, c_S/640 at 80 Hz).
+  options.elements_per_wavelength = quick ? 12.0 : options.elements_per_wavelength;
   soil::FeLoads loads;
   loads.from_rest = true;
   loads.dt_s = pulse.dt_s;
@@ -147,14 +152,14 @@ CaseReport run_falling_weight_case(const std::filesystem::path& suite_dir, bool 
   report.summary = fmt::format(
       "50 kg dropped from 1 m on a rubber-buffered 0.15 m plate (a 25 ms half-sine of {:.1f} kN) on the "
       "paper's "
-      "layered site. Vertical PPV at {} m from the 3D FE half-sphere (8 elements per shear wavelength at {} "
+      "layered site. Vertical PPV at {} m from the 3D FE half-sphere ({} elements per shear wavelength at {} "
       "Hz) and from the layered-halfspace method, both band-limited at {} Hz: within {:.0f} % at each "
       "distance. "
       "Attenuation law PPV = a r^-b: b = {:.2f} (FE), {:.2f} (halfspace). The paper compares with PPV "
       "measured "
       "at the site, which railvib does not hold.",
-      metrics::peak_value(pulse.force_n) / 1e3, fmt::join(distances, ", "), fmax_hz, fmax_hz,
-      100 * kPpvTolerance, b_fe, b_hs);
+      metrics::peak_value(pulse.force_n) / 1e3, fmt::join(distances, ", "), options.elements_per_wavelength,
+      fmax_hz, fmax_hz, 100 * kPpvTolerance, b_fe, b_hs);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }

@@ -30,6 +30,12 @@ namespace {
 /// the domain-size study's bounds, which hold for the axisymmetric model at λ_R/15 elements.
 constexpr double kPeakTolerance = 0.10;
 constexpr double kMinimumCorrelation = 0.97;
+/// Largest share of the unfiltered FE velocity's energy above the load band (1.25 f_max). The
+/// band-limited load carries 2e-7 there and the reference's 0.2 s record 0.3 % (its truncation);
+/// measured after the load fix 1.0 % (quick) and 0.1 % (full), against 5-17 % when the load was
+/// cut at its onset (tests/soil/fe_load_band_test.cpp). The bound, twice the quick value, was set
+/// after that measurement.
+constexpr double kMaximumShareAboveBand = 0.02;
 
 std::vector<SoilLayer> homogeneous_validation_soil() {
   SoilLayer s;  // K2009's homogeneous validation halfspace (PROVENANCE.md)
@@ -137,7 +143,8 @@ CaseReport run_fe_halfspace_case(const std::filesystem::path& suite_dir, bool qu
         fe_energy_above_band =
             std::max(fe_energy_above_band, energy_share_above(a, dt, soil::load_band_limit_hz(options)));
         // Judged within the FE's resolved band: both low-pass filtered alike at f_max (flat to
-        // 0.8 f_max). Above it the FE output carries energy the loads do not have (reported).
+        // 0.8 f_max). Between f_max and 1.25 f_max the FE's dispersion grows (6.4-8 elements per
+        // wavelength); at the quick 30 Hz the unfiltered comparison fails there (docs/theory.md).
         a = low_pass_filtered(a, dt, fmax_hz, 0.2);
         b = low_pass_filtered(b, dt, fmax_hz, 0.2);
         const Agreement g = agreement(a, b);
@@ -184,6 +191,9 @@ CaseReport run_fe_halfspace_case(const std::filesystem::path& suite_dir, bool qu
       report.figures.push_back(f);
     }
   }
+  report.criteria.push_back(
+      at_most("largest share of the unfiltered FE velocity's energy above the load band",
+              fe_energy_above_band, kMaximumShareAboveBand, "-"));
   report.summary = fmt::format(
       "A 0.5 m disc loaded from rest by a 40 ms Hann pulse of 10 kN, on the paper's homogeneous validation "
       "soil (E 250 MPa, nu 0.3, rho 1500, beta 0.0002) and on its layered site (2.5 m of E 120 MPa over E "
@@ -194,10 +204,10 @@ CaseReport run_fe_halfspace_case(const std::filesystem::path& suite_dir, bool qu
       "s, "
       "border echoes included, both low-pass filtered alike at f_max (flat to 0.8 f_max: the band the mesh "
       "resolves at 10 elements per wavelength): peak within {:.0f} %, correlation at least {}. Unfiltered, "
-      "up "
-      "to {:.1f} % of the FE velocity's energy lies above the load band (1.25 f_max), where the loads carry "
-      "none: the FE's output above f_max is not to be trusted. Judged in the uniform core (r <= 0.4 R = 8 "
-      "m); in the graded shell, reported only: {}.",
+      "{:.2f} % of the FE velocity's energy lies above the load band (1.25 f_max; at most 2 %): the FE is "
+      "driven by the band-limited load from the onset of its filter's precursor, not by one cut at t = 0 "
+      "(soil::band_limited_loads). Judged in the uniform core (r <= 0.4 R = 8 m); in the graded shell, "
+      "reported only: {}.",
       fmax_hz, fmt::join(distances, ", "), duration, 100 * kPeakTolerance, kMinimumCorrelation,
       100 * fe_energy_above_band, outside_core.empty() ? "none" : outside_core);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
