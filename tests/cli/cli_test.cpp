@@ -423,7 +423,7 @@ TEST(Cli, HalfspaceLoadsReadsATrackRunAndNamesAMissingSleeperColumn) {
 TEST(Cli, SoilRunsTheFeModelOnTrackLoadsAndChecksItsBox) {
   // `railvib soil CASE --loads DIR`: a coarse [soil_fe] box (20 Hz, 4 elements per wavelength)
   // under two sleepers; receivers.csv has the contract's columns and one row per load sample,
-  // starts at rest, and moves; summary.json reports the mesh and the time step. A receiver
+  // starts near rest, and moves; summary.json reports the mesh and the time step. A receiver
   // outside the box, or at y < 0 with the default symmetric_y, is bad input (exit 2) naming the
   // key to change.
   const fs::path dir = test::temporary_folder("cli_soil");
@@ -465,8 +465,11 @@ TEST(Cli, SoilRunsTheFeModelOnTrackLoadsAndChecksItsBox) {
     ++rows;
   }
   EXPECT_EQ(rows, 201);
-  EXPECT_EQ(first, 0.0);
   EXPECT_GT(peak, 0.0);
+  // Near rest at t = 0, not exactly at it: the 20 ms bump has content above the load filter's
+  // 25 Hz, so the zero-phase filter rings before it, and the FE applies that precursor from before
+  // t = 0 (soil::band_limited_loads). Measured 0.5 % of the peak; 1 % allowed.
+  EXPECT_LT(first, 1e-2 * peak);
   // The displacement file is the motion whose rate the velocity file holds: the central
   // difference of u on the 1 ms samples equals v to 25 % of the peak. (This coarse mesh steps at
   // Δt = 3 ms, longer than the sampling: u is interpolated between whole steps and v between
