@@ -197,6 +197,7 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   write_text(dir / "case.toml", text);
   const double speed = case_number(text, name, "vehicle", "speed_m_per_s");
   const double wheelbase = case_number(text, name, "vehicle", "wheelbase_m");
+  const double sleeper_spacing = case_number(text, name, "track", "sleeper_spacing_m");
   for (const char* method : {"halfspace", "fe"}) {
     spdlog::info("tram: simulate --soil-method {}", method);
     SimulateArgs args;
@@ -357,7 +358,9 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
                           "acceleration [m/s²]", defects));
   FigureSpec m;
   m.id = "tram_motor_spectrum";
-  m.title = "Motor (front wheel) acceleration spectrum over 2.4 s";
+  m.title = fmt::format(
+      "Motor (front wheel) acceleration spectrum, Hann window over 2.4 s (sleeper passing V/d = {:.1f} Hz)",
+      speed / sleeper_spacing);
   m.csv = "tram/motor_spectrum.csv";
   m.x = "frequency_hz";
   m.y = {"motor_acceleration_amplitude_m_per_s"};
@@ -370,7 +373,7 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   report.figures.push_back(m);
   FigureSpec c = m;
   c.id = "tram_carbody_spectrum";
-  c.title = "Carbody acceleration spectrum over 2.4 s";
+  c.title = "Carbody acceleration spectrum, Hann window over 2.4 s";
   c.csv = "tram/carbody_spectrum.csv";
   c.y = {"carbody_acceleration_amplitude_m_per_s"};
   report.figures.push_back(c);
