@@ -1,5 +1,6 @@
 railvib_add_library(soil
   SOURCES
+    src/absorbing_layer.cpp
     src/axisymmetric.cpp
     src/elastic_operator.cpp
     src/explicit_dynamics.cpp

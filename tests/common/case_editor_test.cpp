@@ -59,6 +59,14 @@ TEST(CaseEditor, AddsAbsentKeysAfterTheHeaderAndAbsentTablesAtTheEnd) {
   EXPECT_THAT(out, HasSubstr("\n[receptance]\nfmin_hz = 10.0\n"));
 }
 
+TEST(CaseEditor, WritesAnIntegerWhereOneIsAsked) {
+  // A count must stay a TOML integer (the reader rejects 204.0 for one); a float stays a float.
+  const std::string out = with_case_values(
+      kCase, "case.toml", {{"track.sleeper_count", 203.6, true}, {"track.ballast_stiffness_n_per_m", 2e8}});
+  EXPECT_THAT(out, HasSubstr("sleeper_count = 204\n"));
+  EXPECT_THAT(out, HasSubstr("ballast_stiffness_n_per_m = 200000000.0"));
+}
+
 TEST(CaseEditor, RejectsBadTextAndPathsItCannotEdit) {
   EXPECT_THROW((void)with_case_values("a = [", "bad.toml", {{"a", 1.0}}), InvalidInput);
   EXPECT_THROW((void)with_case_values(kCase, "case.toml", {{"soil.layers[5].thickness_m", 1.0}}),

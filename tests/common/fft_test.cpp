@@ -163,6 +163,42 @@ TEST(HannWindow, IsZeroAtTheEndsAndOneInTheMiddle) {
   EXPECT_TRUE(test::is_close(w[4], 0.0, 0.0, kRounding));
 }
 
+TEST(BlackmanHarrisWindow, HasItsCoefficientsAtTheEndsAndTheMiddle) {
+  // θ = 0: a₀ − a₁ + a₂ − a₃ = 6.0e-5; θ = π: a₀ + a₁ + a₂ + a₃ = 1 (Harris 1978, Table I);
+  // θ = π/2: a₀ − a₂ = 0.21747.
+  constexpr double kRounding = 8.0 * kEpsilon;
+  const std::vector<double> w = blackman_harris_windowed(std::vector<double>(5, 2.0));
+  ASSERT_EQ(w.size(), 5u);
+  EXPECT_TRUE(test::is_close(w[0], 2.0 * 6.0e-5, 0.0, 1e-15));
+  EXPECT_TRUE(test::is_close(w[1], 2.0 * 0.21747, kRounding, 1e-15));
+  EXPECT_TRUE(test::is_close(w[2], 2.0, kRounding, 0.0));
+  EXPECT_TRUE(test::is_close(w[3], 2.0 * 0.21747, kRounding, 1e-15));
+  EXPECT_TRUE(test::is_close(w[4], 2.0 * 6.0e-5, 0.0, 1e-15));
+}
+
+TEST(SpectralPeak, BlackmanHarrisFindsAToneTenThousandTimesWeakerTenBinsAway) {
+  // sin 2π·25.1t + 1e-4 sin 2π·22.6t over 4 s at 1 kHz (bins 0.25 Hz, zero-padded ×8): the weak
+  // tone lies 10 bins below the strong one, where the Hann window's sidelobes are still about
+  // 80 dB down (−31 dB falling 18 dB per octave), above it, and Blackman–Harris's below 92 dB.
+  // The peak of |X| within ±1 Hz of 22.6 Hz must be the weak tone's, within half a bin, and stand
+  // above the interval's ends. Control: with the Hann window the largest value there is a sidelobe
+  // of the strong tone, more than two bins off.
+  const double dt = 1e-3, bin_hz = 0.25, weak_hz = 22.6;
+  std::vector<double> x(4000);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double t = static_cast<double>(i) * dt;
+    x[i] = std::sin(2.0 * kPi * 25.1 * t) + 1e-4 * std::sin(2.0 * kPi * weak_hz * t);
+  }
+  const SpectralPeak bh = spectral_peak(real_fourier_transform(blackman_harris_windowed(x), dt, 8 * x.size()),
+                                        weak_hz - 1.0, weak_hz + 1.0);
+  EXPECT_TRUE(test::is_close(bh.frequency_hz, weak_hz, 0.0, 0.5 * bin_hz)) << bh.frequency_hz;
+  EXPECT_GT(bh.prominence, 5.0);
+  const SpectralPeak hann =
+      spectral_peak(real_fourier_transform(hann_windowed(x), dt, 8 * x.size()), weak_hz - 1.0, weak_hz + 1.0);
+  EXPECT_GT(std::abs(hann.frequency_hz - weak_hz), 2.0 * bin_hz) << "control: " << hann.frequency_hz;
+  EXPECT_THROW((void)spectral_peak(real_fourier_transform(x, dt), 600.0, 700.0), std::invalid_argument);
+}
+
 TEST(LowPassFiltered, KeepsTheBandRemovesWhatIsAboveAndDoesNotDelay) {
   // cos 2π·10t + cos 2π·200t on 1 s at 1 kHz (whole half-periods: the even extension is smooth):
   // a 100 Hz low-pass returns cos 2π·10t to 1e-10 at every sample, with no delay (zero phase).

@@ -5,7 +5,7 @@ railvib_add_test(soil_unit_tests
   LABELS unit)
 railvib_add_test(soil_accuracy_tests
   SOURCES lamb_fe_test.cpp static_far_field_test.cpp axisymmetric_frequency_test.cpp axisymmetric_static_test.cpp
-    fe_load_band_test.cpp
+    fe_load_band_test.cpp absorbing_layer_test.cpp
   LIBS railvib::soil railvib::halfspace railvib::test_support
   LABELS accuracy
   TIMEOUT 600)

@@ -13,8 +13,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "disc_reference.hpp"
 #include "railvib/common/fft.hpp"
-#include "railvib/halfspace/site_response.hpp"
 #include "railvib/soil/elastic_operator.hpp"
 #include "railvib/soil/explicit_dynamics.hpp"
 #include "railvib/soil/fe_simulation.hpp"
@@ -187,15 +187,8 @@ TEST(FeSoilLoadBand, TheVelocityHasNoEnergyAboveTheLoadBandAndMatchesTheHalfspac
   for (double r : distances) receivers.push_back({"r", 0.0, r, 0.0});
   const FeLoads loads = disc_loads(hann_pulse());
   const FeRunResult fe = run_fe_soil(profile, o, loads, receivers);
-  halfspace::VerticalLoads reference_loads;
-  reference_loads.start = halfspace::VerticalLoads::Start::from_rest;
-  reference_loads.dt_s = kDtS;
-  reference_loads.centres_m = {Eigen::Vector2d::Zero()};
-  reference_loads.forces_n = loads.forces_n;
-  reference_loads.footprint.shape = halfspace::SurfaceLoad::Shape::disc;
-  reference_loads.footprint.radius_m = kDiscRadiusM;
   const auto reference =
-      halfspace::receiver_velocities(profile, reference_loads, receivers, load_band_limit_hz(o));
+      test::disc_reference(profile, o, loads.forces_n.front(), kDtS, kDiscRadiusM, receivers);
   for (std::size_t j = 0; j < distances.size(); ++j) {
     const std::vector<double>& a = fe.velocity_m_per_s[j][2];
     std::vector<double> b = reference.velocity_m_per_s[j][2];

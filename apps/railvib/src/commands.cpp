@@ -572,14 +572,15 @@ int run_soil(const SoilArgs& args) {
   }
   summary["rayleigh_damping_per_layer"] = damping;
   summary["rayleigh_band_hz"] = {0.1 * options.fmax_hz, options.fmax_hz};
-  summary["boundary"] = options.infinite_elements
-                            ? "Lysmer-Kuhlemeyer dashpots and condensed infinite elements; loads relative to "
-                              "their first sample"
-                            : "Lysmer-Kuhlemeyer dashpots only; loads relative to their first sample";
-  if (loads.from_rest)
-    summary["boundary"] = options.infinite_elements
-                              ? "Lysmer-Kuhlemeyer dashpots and condensed infinite elements; load from rest"
-                              : "Lysmer-Kuhlemeyer dashpots only; load from rest";
+  std::string boundary = options.infinite_elements
+                             ? "Lysmer-Kuhlemeyer dashpots and condensed infinite elements"
+                             : "Lysmer-Kuhlemeyer dashpots";
+  if (options.absorbing_layer_thickness_m > 0.0 && options.absorbing_layer_damping_per_s > 0.0) {
+    boundary += fmt::format(", an absorbing layer of {} m (a_max {} 1/s)",
+                            options.absorbing_layer_thickness_m, options.absorbing_layer_damping_per_s);
+  }
+  summary["boundary"] =
+      boundary + (loads.from_rest ? "; load from rest" : "; loads relative to their first sample");
   out.add("summary.json", [&](std::ostream& o) { o << summary.dump(2) << "\n"; });
   if (!result.snapshots.empty()) {
     std::vector<double> times;

@@ -74,7 +74,7 @@ double case_number(const std::string& text, const std::string& name, const std::
 constexpr double kTramPpvTolerance = 0.15;    ///< |PPV_FE / PPV_halfspace − 1|
 constexpr double kTramBandToleranceDb = 3.0;  ///< |ΔL| per 1/3-octave band, 4–80 Hz
 /// Bands more than this below the record's strongest band carry < 1e-4 of its energy; there the
-/// two methods' differences (the dashpots' quasi-static creep, the FFT's leakage) are compared
+/// two methods' differences (the dashpot border's low-frequency echoes, the FFT's leakage) are compared
 /// against a level that no criterion or perception threshold reaches: reported, not judged.
 constexpr double kTramSignificantBandDb = 40.0;
 /// The first band of the comparison (4 Hz) and the last (80 Hz): IEC numbers 6 and 19.
@@ -118,41 +118,78 @@ double time_of_peak(const CsvTable& table, const std::string& column) {
   return t[static_cast<std::size_t>(std::max_element(v.begin(), v.end()) - v.begin())];
 }
 
-/// Frequency of the largest spectral line of `v` (mean removed, Hann window, zero-padded ×8) in
-/// [lo, hi]; and whether it is a local maximum standing above both ends of the interval.
-struct SpectralPeak {
-  double frequency_hz = 0.0, prominence = 0.0;
+/// The vehicle's spectra of Fig. 7, from runs of kVehicleSpectraRecordS on a track long enough for
+/// them, at integration tolerances tight enough for the bounce's 1e-5 m/s² at the motor
+/// (kLongRunTolerances: at the case's 1e-4 the low-frequency content of the motor's acceleration
+/// changed by a factor of 2 between two track lengths).
+constexpr double kVehicleSpectraRecordS = 6.0;
+constexpr double kVehicleSpectraFmaxHz = 100.0;  ///< the figures' upper frequency
+struct VehicleSpectra {
+  /// The motor's (front wheel's) free vibration after the defect: the run minus the same run
+  /// without the defect (the model is linear with the linear contact law, so this is the response
+  /// to the defect alone, without the sleeper-passing lines: 2 V/d = 27.8 Hz lies 5 % from the
+  /// pitch), from the rear wheel's impact to the end, Blackman–Harris window (its sidelobes stay
+  /// 92 dB down: the bounce is 1e-3 of the pitch here).
+  Spectrum motor_free;
+  Spectrum motor_raw;  ///< the same window of the run itself, sleeper-passing lines included
+  Spectrum carbody;    ///< the carbody, Hann window over the whole record
+  double bounce_hz = 0.0, pitch_hz = 0.0;  ///< the vehicle's modes, wheels held (summary.json)
 };
-SpectralPeak spectral_peak(const std::vector<double>& v, double dt_s, double lo_hz, double hi_hz,
-                           std::vector<double>* frequencies = nullptr,
-                           std::vector<double>* amplitude = nullptr) {
-  std::vector<double> x = v;
-  double mean = 0.0;
-  for (double s : x) mean += s / static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double w =
-        std::pow(std::sin(std::numbers::pi * static_cast<double>(i) / static_cast<double>(x.size() - 1)), 2);
-    x[i] = (x[i] - mean) * w;
+
+/// Runs the track twice (with and without the defect) in dir/<folder> and dir/<folder>_reference and
+/// returns the spectra and the vehicle's modes; `t_free_s` is the start of the free vibration (the
+/// rear wheel's impact).
+VehicleSpectra vehicle_spectra(const std::string& original, const std::string& name, const fs::path& dir,
+                               const std::string& folder, double t_free_s) {
+  const double speed = case_number(original, name, "vehicle", "speed_m_per_s");
+  const double x0 = case_number(original, name, "vehicle", "front_axle_start_x_m", 0.0);
+  const double spacing = case_number(original, name, "track", "sleeper_spacing_m");
+  // The track spans the run's travel and 10 m beyond the front axle at both ends.
+  const double half_length_m = std::abs(x0) + speed * kVehicleSpectraRecordS + 10.0;
+  const double sleepers = std::max(case_number(original, name, "track", "sleeper_count", 100.0),
+                                   2.0 * std::ceil(half_length_m / spacing));
+  const std::string long_text = with_case_values(original, name,
+                                                 {{"simulation.duration_s", kVehicleSpectraRecordS},
+                                                  {"track.sleeper_count", sleepers, true},
+                                                  {"simulation.relative_tolerance", 1e-6},
+                                                  {"simulation.displacement_tolerance_m", 1e-10},
+                                                  {"simulation.velocity_tolerance_m_per_s", 1e-7}});
+  const std::string reference_text = without_table(long_text, "defect") + "\n[defect]\nkind = \"none\"\n";
+  const std::string reference = folder + "_reference";
+  write_text(dir / (folder + ".toml"), long_text);
+  write_text(dir / (reference + ".toml"), reference_text);
+  for (const std::string& run : {folder, reference}) {
+    spdlog::info("tram: track over {} s for the vehicle's spectra ({})", kVehicleSpectraRecordS, run);
+    if (run_track({(dir / (run + ".toml")).string(), (dir / run).string()}) != 0)
+      throw NumericalError(fmt::format("tram: the {} s track run {} failed", kVehicleSpectraRecordS, run));
   }
-  const Spectrum s = real_fourier_transform(x, dt_s, 8 * x.size());
-  SpectralPeak best;
-  double peak = 0.0, at_lo = 0.0, at_hi = 0.0;
-  for (std::size_t k = 0; k < s.frequency_hz.size(); ++k) {
-    const double f = s.frequency_hz[k], a = std::abs(s.value[k]);
-    if (frequencies && f <= 100.0) {
-      frequencies->push_back(f);
-      amplitude->push_back(a);
-    }
-    if (f < lo_hz || f > hi_hz) continue;
-    if (at_lo == 0.0) at_lo = a;
-    at_hi = a;
-    if (a > peak) {
-      peak = a;
-      best.frequency_hz = f;
-    }
+  const nlohmann::json summary = nlohmann::json::parse(read_text_file(dir / folder / "summary.json"));
+  const auto modes = summary["vehicle_modes_hz"].get<std::vector<double>>();  // bounce, bogie bounce, pitch
+  const std::vector<std::string> columns{"time_s", "front_wheel_az_m_per_s2", "carbody_az_m_per_s2"};
+  const CsvTable with_defect = read_csv(dir / folder / "vehicle.csv", columns);
+  const CsvTable without = read_csv(dir / reference / "vehicle.csv", columns);
+  const auto& t = with_defect.column("time_s");
+  const double dt = t[1] - t[0];
+  std::vector<double> free, raw;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < t_free_s) continue;
+    raw.push_back(with_defect.column("front_wheel_az_m_per_s2")[i]);
+    free.push_back(raw.back() - without.column("front_wheel_az_m_per_s2")[i]);
   }
-  best.prominence = peak / std::max(at_lo, at_hi);
-  return best;
+  const auto spectrum = [dt](std::vector<double> x, bool hann) {
+    double mean = 0.0;
+    for (double v : x) mean += v / static_cast<double>(x.size());
+    for (double& v : x) v -= mean;
+    const std::size_t padded = 8 * x.size();
+    return real_fourier_transform(hann ? hann_windowed(x) : blackman_harris_windowed(x), dt, padded);
+  };
+  VehicleSpectra out;
+  out.bounce_hz = modes.front();
+  out.pitch_hz = modes.back();
+  out.motor_free = spectrum(free, false);
+  out.motor_raw = spectrum(raw, false);
+  out.carbody = spectrum(with_defect.column("carbody_az_m_per_s2"), true);
+  return out;
 }
 
 /// A time-history figure of columns of one CSV against time_s, the wheels' instants on the step marked.
@@ -261,44 +298,69 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
           "|(t_rear - t_front) - L/V| of the contact-force peaks ({:.4f} s - {:.4f} s; L/V = {:.4f} s)",
           t_rear, t_front, wheelbase / speed),
       std::abs((t_rear - t_front) - wheelbase / speed), 2.0 * step, "s"));
-  // (3) The vehicle's spectra: a record long enough (2.4 s, resolution 0.4 Hz) to resolve the
-  // 1.7 Hz bounce; the pitch peak in the motor (front wheel) acceleration, the bounce in the
-  // carbody's.
-  std::string long_text = with_case_values(original, name, {{"simulation.duration_s", 2.4}});
-  write_text(dir / "case_long.toml", long_text);
-  spdlog::info("tram: track over 2.4 s for the vehicle's spectra");
-  if (run_track({(dir / "case_long.toml").string(), (dir / "track_long").string()}) != 0)
-    throw NumericalError("tram: the 2.4 s track run failed");
-  const CsvTable long_run = read_csv(dir / "track_long" / "vehicle.csv",
-                                     {"time_s", "front_wheel_az_m_per_s2", "carbody_az_m_per_s2"});
-  const nlohmann::json summary = nlohmann::json::parse(read_text_file(dir / "track_long" / "summary.json"));
-  const auto modes = summary["vehicle_modes_hz"].get<std::vector<double>>();  // bounce, bogie bounce, pitch
-  const double bounce = modes.front(), pitch = modes.back();
-  const double dt_long = long_run.column("time_s")[1] - long_run.column("time_s")[0];
-  std::vector<double> f_motor, a_motor, f_body, a_body;
-  const SpectralPeak motor_pitch = spectral_peak(long_run.column("front_wheel_az_m_per_s2"), dt_long,
-                                                 0.7 * pitch, 1.3 * pitch, &f_motor, &a_motor);
-  const SpectralPeak body_bounce = spectral_peak(long_run.column("carbody_az_m_per_s2"), dt_long,
-                                                 0.5 * bounce, 1.5 * bounce, &f_body, &a_body);
-  const SpectralPeak motor_bounce =
-      spectral_peak(long_run.column("front_wheel_az_m_per_s2"), dt_long, 0.5 * bounce, 1.5 * bounce);
+  // (3) The vehicle's spectra (Fig. 7). The motor is fixed to the unsprung front wheel, which
+  // follows the rail: the carbody's bounce reaches it only through the track's compliance (the
+  // contact force swings by some 70 N), about 1e-5 m/s² against the pitch's 1e-2. It shows in the
+  // motor's free vibration after the defect (free_vibration_spectra). The carbody's spectrum
+  // (Hann over the whole record) shows the bounce for comparison.
+  const VehicleSpectra spectra = vehicle_spectra(original, name, dir, "track_long", t_rear);
+  const double bounce = spectra.bounce_hz, pitch = spectra.pitch_hz;
+  const SpectralPeak motor_pitch = spectral_peak(spectra.motor_free, 0.7 * pitch, 1.3 * pitch);
+  const SpectralPeak motor_bounce = spectral_peak(spectra.motor_free, 0.5 * bounce, 1.5 * bounce);
+  const SpectralPeak body_bounce = spectral_peak(spectra.carbody, 0.5 * bounce, 1.5 * bounce);
+  const std::string motor_window = fmt::format("free vibration from {:.3f} s to {:.1f} s, Blackman-Harris",
+                                               t_rear, kVehicleSpectraRecordS);
   report.criteria.push_back(validation::ratio_within(
-      fmt::format("motor acceleration: spectral peak near the pitch mode ({:.2f} Hz) / {:.2f} Hz "
+      fmt::format("motor acceleration ({}): spectral peak near the pitch mode ({:.2f} Hz) / {:.2f} Hz "
                   "(standing {:.1f}x above the interval's ends)",
-                  motor_pitch.frequency_hz, pitch, motor_pitch.prominence),
+                  motor_window, motor_pitch.frequency_hz, pitch, motor_pitch.prominence),
       motor_pitch.frequency_hz / pitch, 0.1));
   report.criteria.push_back(validation::ratio_within(
-      fmt::format("carbody acceleration: spectral peak near the bounce mode ({:.2f} Hz) / {:.2f} Hz "
+      fmt::format("motor acceleration ({}): spectral peak near the bounce mode ({:.2f} Hz) / {:.2f} Hz "
                   "(standing {:.1f}x above the interval's ends)",
-                  body_bounce.frequency_hz, bounce, body_bounce.prominence),
+                  motor_window, motor_bounce.frequency_hz, bounce, motor_bounce.prominence),
+      motor_bounce.frequency_hz / bounce, 0.1));
+  report.criteria.push_back(validation::ratio_within(
+      fmt::format(
+          "carbody acceleration (Hann over {:.1f} s): spectral peak near the bounce mode ({:.2f} Hz) / "
+          "{:.2f} Hz (standing {:.1f}x above the interval's ends)",
+          kVehicleSpectraRecordS, body_bounce.frequency_hz, bounce, body_bounce.prominence),
       body_bounce.frequency_hz / bounce, 0.1));
+  // Control: with the carbody's mass doubled the bounce falls by √2, and the motor's peak must
+  // follow it (a window artefact or a mode of the track would stay put): within 10 % of the new
+  // bounce, and so 30 % from the nominal one.
+  const double carbody_mass = case_number(original, name, "vehicle", "carbody_mass_kg");
+  const VehicleSpectra heavy =
+      vehicle_spectra(with_case_values(original, name, {{"vehicle.carbody_mass_kg", 2.0 * carbody_mass}}),
+                      name, dir, "track_long_heavy_carbody", t_rear);
+  const SpectralPeak heavy_bounce =
+      spectral_peak(heavy.motor_free, 0.5 * heavy.bounce_hz, 1.5 * heavy.bounce_hz);
+  report.criteria.push_back(validation::ratio_within(
+      fmt::format("control, carbody mass doubled: the motor's peak near the bounce ({:.2f} Hz) follows the "
+                  "new bounce {:.2f} Hz (the nominal is {:.2f} Hz)",
+                  heavy_bounce.frequency_hz, heavy.bounce_hz, bounce),
+      heavy_bounce.frequency_hz / heavy.bounce_hz, 0.1));
+  std::vector<double> f_motor, a_motor_free, a_motor_raw, f_body, a_body;
+  for (std::size_t k = 0; k < spectra.motor_free.frequency_hz.size(); ++k) {
+    if (spectra.motor_free.frequency_hz[k] > kVehicleSpectraFmaxHz) break;
+    f_motor.push_back(spectra.motor_free.frequency_hz[k]);
+    a_motor_free.push_back(std::abs(spectra.motor_free.value[k]));
+    a_motor_raw.push_back(std::abs(spectra.motor_raw.value[k]));
+  }
+  for (std::size_t k = 0; k < spectra.carbody.frequency_hz.size(); ++k) {
+    if (spectra.carbody.frequency_hz[k] > kVehicleSpectraFmaxHz) break;
+    f_body.push_back(spectra.carbody.frequency_hz[k]);
+    a_body.push_back(std::abs(spectra.carbody.value[k]));
+  }
   // Outputs for the figures.
   StagedOutput out(dir);
   std::vector<const std::vector<double>*> columns{&band_centres};
   for (const auto& c : level_columns) columns.push_back(&c);
   out.add("third_octave_comparison.csv", [&](std::ostream& o) { write_csv(o, level_header, columns); });
   out.add("motor_spectrum.csv", [&](std::ostream& o) {
-    write_csv(o, {"frequency_hz", "motor_acceleration_amplitude_m_per_s"}, {&f_motor, &a_motor});
+    write_csv(
+        o, {"frequency_hz", "motor_free_vibration_amplitude_m_per_s", "motor_same_window_amplitude_m_per_s"},
+        {&f_motor, &a_motor_free, &a_motor_raw});
   });
   out.add("carbody_spectrum.csv", [&](std::ostream& o) {
     write_csv(o, {"frequency_hz", "carbody_acceleration_amplitude_m_per_s"}, {&f_body, &a_body});
@@ -359,42 +421,45 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   FigureSpec m;
   m.id = "tram_motor_spectrum";
   m.title = fmt::format(
-      "Motor (front wheel) acceleration spectrum, Hann window over 2.4 s (sleeper passing V/d = {:.1f} Hz)",
-      speed / sleeper_spacing);
+      "Motor (front wheel) acceleration after the defect ({:.3f}-{:.0f} s, Blackman-Harris; sleeper passing "
+      "V/d "
+      "= {:.1f} Hz)",
+      t_rear, kVehicleSpectraRecordS, speed / sleeper_spacing);
   m.csv = "tram/motor_spectrum.csv";
   m.x = "frequency_hz";
-  m.y = {"motor_acceleration_amplitude_m_per_s"};
-  m.labels = {"|A(f)|"};
+  m.y = {"motor_free_vibration_amplitude_m_per_s", "motor_same_window_amplitude_m_per_s"};
+  m.labels = {"response to the defect (run minus run without it)", "the run itself"};
   m.xlabel = "frequency [Hz]";
   m.ylabel = "|A(f)| [m/s]";
+  m.xscale = "log";
   m.yscale = "log";
   m.markers_x = {bounce, pitch};
   m.markers_label = "vehicle modes (bounce, pitch)";
   report.figures.push_back(m);
   FigureSpec c = m;
   c.id = "tram_carbody_spectrum";
-  c.title = "Carbody acceleration spectrum, Hann window over 2.4 s";
+  c.title = fmt::format("Carbody acceleration spectrum, Hann window over {:.0f} s", kVehicleSpectraRecordS);
   c.csv = "tram/carbody_spectrum.csv";
   c.y = {"carbody_acceleration_amplitude_m_per_s"};
+  c.labels = {"|A(f)|"};
   report.figures.push_back(c);
   report.summary = fmt::format(
       "{}: `railvib simulate` with both soil methods, band-limited alike (the FE resolves {} Hz, the "
-      "halfspace "
-      "band limit is {} Hz: both flat to {} Hz and rolled off by the same raised cosine). PPV of each "
-      "component and of the vector sum "
-      "within "
-      "{:.0f} %, 1/3-octave levels within {} dB in every band within {} dB of the strongest (bands below "
-      "carry "
-      "less than 1e-4 of the energy; their largest difference is given in each criterion's name). The wheels "
-      "reach the step {:.4f} s apart (contact-force peaks), the wheelbase over the speed is {:.4f} s. The "
-      "vehicle's spectra come from a 2.4 s run: the motor (fixed to the unsprung front wheel) shows the "
-      "pitch "
-      "mode at {:.2f} Hz; the {:.2f} Hz bounce shows in the carbody ({:.2f} Hz), not in the motor, whose "
-      "spectrum near the bounce stands only {:.1f}x above its surroundings (the unsprung mass follows the "
-      "rail, not the carbody).",
+      "halfspace band limit is {} Hz: both flat to {} Hz and rolled off by the same raised cosine). PPV of "
+      "each component and of the vector sum within {:.0f} %, 1/3-octave levels within {} dB in every band "
+      "within {} dB of the strongest (bands below carry less than 1e-4 of the energy; their largest "
+      "difference is given in each criterion's name). The wheels reach the step {:.4f} s apart "
+      "(contact-force peaks), the wheelbase over the speed is {:.4f} s. The motor is fixed to the unsprung "
+      "front wheel, which follows the rail: its free vibration after the defect (a {:.0f} s run minus the "
+      "same "
+      "run without the defect, Blackman-Harris window) shows the pitch at {:.2f} Hz and the bounce at {:.2f} "
+      "Hz, "
+      "which reaches the wheel only through the track's compliance, some 1e-3 of the pitch's amplitude "
+      "({:.1e} against {:.1e} m/s); the carbody shows the bounce at {:.2f} Hz.",
       name, fe_fmax_hz, band_hz, fe_fmax_hz, 100 * kTramPpvTolerance, kTramBandToleranceDb,
-      kTramSignificantBandDb, t_rear - t_front, wheelbase / speed, motor_pitch.frequency_hz, bounce,
-      body_bounce.frequency_hz, motor_bounce.prominence);
+      kTramSignificantBandDb, t_rear - t_front, wheelbase / speed, kVehicleSpectraRecordS,
+      motor_pitch.frequency_hz, motor_bounce.frequency_hz, motor_bounce.amplitude, motor_pitch.amplitude,
+      body_bounce.frequency_hz);
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }

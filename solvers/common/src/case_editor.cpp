@@ -1,9 +1,10 @@
 #include "railvib/common/case_editor.hpp"
 
 #include <fmt/format.h>
-
 #include <toml++/toml.h>
+
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "railvib/common/errors.hpp"
@@ -48,7 +49,9 @@ std::size_t offset_of(const std::vector<std::size_t>& starts, const toml::source
   return starts[p.line - 1] + (p.column - 1);
 }
 
-std::string number_text(double value) {
+std::string number_text(const CaseValue& v) {
+  if (v.integer) return fmt::format("{}", std::llround(v.value));
+  const double value = v.value;
   std::string s = fmt::format("{:.10g}", value);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float, not an integer
   return s;
@@ -92,7 +95,7 @@ std::string with_case_values(const std::string& text, const std::string& source_
       if (v.key_path.find('[') != std::string::npos)
         throw InvalidInput(fmt::format("{}: '{}': its array entry does not exist", source_name, v.key_path));
       const std::string table = v.key_path.substr(0, v.key_path.rfind('.'));
-      appended += fmt::format("\n[{}]\n{} = {}\n", table, key, number_text(v.value));
+      appended += fmt::format("\n[{}]\n{} = {}\n", table, key, number_text(v));
       continue;
     }
     const toml::table* table = parent->as_table();
@@ -103,12 +106,12 @@ std::string with_case_values(const std::string& text, const std::string& source_
                                      source_name, v.key_path));
     if (const toml::node* old = table->get(key)) {
       const toml::source_region& r = old->source();
-      edits.push_back({offset_of(starts, r.begin), offset_of(starts, r.end), number_text(v.value)});
+      edits.push_back({offset_of(starts, r.begin), offset_of(starts, r.end), number_text(v)});
     } else {
       // Insert after the table's header line (the root: at the top).
       const std::size_t header_line = parent == &root ? 0 : table->source().begin.line;
       const std::size_t at = header_line < starts.size() ? starts[header_line] : text.size();
-      edits.push_back({at, at, fmt::format("{} = {}\n", key, number_text(v.value))});
+      edits.push_back({at, at, fmt::format("{} = {}\n", key, number_text(v))});
     }
   }
   std::sort(edits.begin(), edits.end(), [](const Edit& a, const Edit& b) { return a.begin > b.begin; });

@@ -112,6 +112,37 @@ std::vector<double> hann_windowed(const std::vector<double>& samples) {
   return w;
 }
 
+std::vector<double> blackman_harris_windowed(const std::vector<double>& samples) {
+  constexpr double a0 = 0.35875, a1 = 0.48829, a2 = 0.14128, a3 = 0.01168;
+  std::vector<double> w(samples);
+  const double n = static_cast<double>(samples.size());
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const double theta = 2.0 * std::numbers::pi * static_cast<double>(i) / std::max(n - 1.0, 1.0);
+    w[i] *= a0 - a1 * std::cos(theta) + a2 * std::cos(2.0 * theta) - a3 * std::cos(3.0 * theta);
+  }
+  return w;
+}
+
+SpectralPeak spectral_peak(const Spectrum& s, double lo_hz, double hi_hz) {
+  SpectralPeak best;
+  double at_lo = -1.0, at_hi = 0.0;
+  for (std::size_t k = 0; k < s.frequency_hz.size(); ++k) {
+    const double f = s.frequency_hz[k];
+    if (f < lo_hz || f > hi_hz) continue;
+    const double a = std::abs(s.value[k]);
+    if (at_lo < 0.0) at_lo = a;
+    at_hi = a;
+    if (a > best.amplitude) {
+      best.amplitude = a;
+      best.frequency_hz = f;
+    }
+  }
+  if (at_lo < 0.0) throw std::invalid_argument("spectral_peak: no spectral line in the interval");
+  const double ends = std::max(at_lo, at_hi);
+  best.prominence = ends > 0.0 ? best.amplitude / ends : 1.0;
+  return best;
+}
+
 std::vector<double> dominant_frequencies_hz(const Spectrum& s, double fmin_hz, double fmax_hz,
                                             std::size_t count, double exclusion_ratio) {
   std::vector<std::pair<double, double>> peaks;  // (|X|, f)

@@ -10,6 +10,7 @@
 
 #include "railvib/common/errors.hpp"
 #include "railvib/common/fft.hpp"
+#include "railvib/soil/absorbing_layer.hpp"
 #include "railvib/soil/elastic_operator.hpp"
 #include "railvib/soil/explicit_dynamics.hpp"
 #include "railvib/soil/gmsh_import.hpp"
@@ -101,6 +102,16 @@ FeSoilOptions read_soil_fe_block(CaseTable& root, const std::filesystem::path& c
   o.time_step_factor = t->number("time_step_factor", o.time_step_factor, Bounds::open(0.0, 1.0));
   o.symmetric_y = t->boolean("symmetric_y", o.symmetric_y);
   o.infinite_elements = t->boolean("infinite_elements", o.infinite_elements);
+  o.absorbing_layer_thickness_m =
+      t->number("absorbing_layer_thickness_m", o.absorbing_layer_thickness_m, Bounds::non_negative());
+  o.absorbing_layer_damping_per_s =
+      t->number("absorbing_layer_damping_per_s", o.absorbing_layer_damping_per_s, Bounds::non_negative());
+  if (o.absorbing_layer_thickness_m > 0.0 && o.geometry == FeSoilOptions::Geometry::file) {
+    t->error("absorbing_layer_thickness_m",
+             fmt::format("= {}: the absorbing layer needs the border of a half-sphere or a box (geometry = "
+                         "\"hemisphere\" or \"box\"); set it to 0 for a Gmsh file",
+                         o.absorbing_layer_thickness_m));
+  }
   o.duration_s = t->number("duration_s", o.duration_s, Bounds::non_negative());
   o.snapshot_interval_s = t->number("snapshot_interval_s", o.snapshot_interval_s, Bounds::non_negative());
   o.volume_snapshots = t->boolean("volume_snapshots", o.volume_snapshots);
@@ -112,6 +123,20 @@ FeSoilOptions read_soil_fe_block(CaseTable& root, const std::filesystem::path& c
 }
 
 double load_band_limit_hz(const FeSoilOptions& options) { return 1.25 * options.fmax_hz; }
+
+double border_depth_m(const FeSoilOptions& o, const Eigen::Vector3d& x) {
+  if (o.geometry == FeSoilOptions::Geometry::hemisphere) return o.radius_m - x.norm();
+  RAILVIB_VERIFY(o.geometry == FeSoilOptions::Geometry::box, "the border depth of a half-sphere or a box");
+  double depth = std::min({o.half_length_m - std::abs(x.x()), o.depth_m + x.z()});
+  depth = std::min(depth, o.symmetric_y ? o.half_width_m - x.y() : o.half_width_m - std::abs(x.y()));
+  return depth;
+}
+
+namespace {
+AbsorbingLayer absorbing_layer(const FeSoilOptions& o) {
+  return {o.absorbing_layer_thickness_m, o.absorbing_layer_damping_per_s};
+}
+}  // namespace
 
 BandLimitedLoads band_limited_loads(const FeSoilOptions& options, const FeLoads& loads) {
   RAILVIB_VERIFY(loads.dt_s > 0.0 && !loads.forces_n.empty(), "loads need dt_s > 0 and a force history");
@@ -217,6 +242,19 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
           r.name, r.x_m, r.y_m, r.z_m, distance, o.radius_m));
     }
   }
+  const bool absorbing = o.absorbing_layer_thickness_m > 0.0 && o.absorbing_layer_damping_per_s > 0.0;
+  if (absorbing) {
+    for (const Receiver& r : receivers) {
+      const double depth = border_depth_m(o, Eigen::Vector3d(r.x_m, r.y_m, r.z_m));
+      if (depth < o.absorbing_layer_thickness_m) {
+        throw InvalidInput(fmt::format(
+            "receiver '{}' at ({}, {}, {}) m lies {:.3g} m inside the FE border, within its absorbing layer "
+            "(soil_fe.absorbing_layer_thickness_m = {} m), which damps its motion: move it inwards, thin the "
+            "layer or enlarge the domain ({})",
+            r.name, r.x_m, r.y_m, r.z_m, depth, o.absorbing_layer_thickness_m, domain_keys(o)));
+      }
+    }
+  }
   const Mesh mesh = fe_soil_mesh(profile, o);
 
   // The loads and receivers are checked before the costly set-up. Every footprint that carries
@@ -239,6 +277,14 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
           "load {} at ({}, {}) m (angle {} deg) is not symmetric about y = 0, which soil_fe.symmetric_y = "
           "true assumes: centre it on y = 0 with an angle of 0 or 90 deg, or set symmetric_y = false",
           s, fp.centre_m.x(), fp.centre_m.y(), fp.angle_rad * 180.0 / std::numbers::pi));
+    }
+    if (absorbing && change[s] > 1e-3 * largest_change &&
+        border_depth_m(o, Eigen::Vector3d(fp.centre_m.x(), fp.centre_m.y(), 0.0)) <
+            o.absorbing_layer_thickness_m) {
+      throw InvalidInput(fmt::format(
+          "load {} at ({}, {}) m carries a force change of {:.4g} N within the FE border's absorbing layer "
+          "(soil_fe.absorbing_layer_thickness_m = {} m): thin the layer or enlarge the domain ({})",
+          s, fp.centre_m.x(), fp.centre_m.y(), change[s], o.absorbing_layer_thickness_m, domain_keys(o)));
     }
     load_weights.push_back(footprint_weights(surface, fp));
     double share = 0.0;
@@ -288,7 +334,12 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
   result.time_step_s = dt;
   CentralDifference solver(k, lysmer_dashpots(mesh, profile), dt);
   solver.set_fixed_dofs(symmetry_constraints(mesh));
-  if (b_max > 0.0) solver.set_rayleigh_damping(k.layer_weighted_mass(a_layer), b_layer);
+  Eigen::VectorXd mass_damping = k.layer_weighted_mass(a_layer);
+  if (absorbing) {
+    mass_damping += absorbing_layer_mass_damping(
+        mesh, k, absorbing_layer(o), [&o](const Eigen::Vector3d& x) { return border_depth_m(o, x); });
+  }
+  if (b_max > 0.0 || absorbing) solver.set_rayleigh_damping(mass_damping, b_layer);
   if (o.infinite_elements) {
     // The elements map each border face outwards along the rays from their pole (the origin):
     // a face seen edge-on or from behind has no such extension.

@@ -13,6 +13,7 @@ namespace railvib {
 struct CaseValue {
   std::string key_path;
   double value = 0.0;
+  bool integer = false;  ///< written as a TOML integer (the value rounded), e.g. a count
 };
 
 /// `text` (a TOML case; `source_name` for messages) with every value of `values` replaced in

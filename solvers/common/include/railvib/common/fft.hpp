@@ -32,6 +32,20 @@ struct Spectrum {
 /// The signal times a Hann window w_n = sin²(π n / (N − 1)).
 [[nodiscard]] std::vector<double> hann_windowed(const std::vector<double>& samples);
 
+/// The signal times the 4-term Blackman–Harris window (Harris 1978, Proc. IEEE 66:51, Table I):
+/// w_n = a₀ − a₁ cos θ + a₂ cos 2θ − a₃ cos 3θ, θ = 2π n / (N − 1), a = 0.35875, 0.48829,
+/// 0.14128, 0.01168. Its sidelobes stay 92 dB down (Hann: 31 dB, falling 18 dB per octave): a
+/// weak resonance keeps its peak next to one a thousand times stronger.
+[[nodiscard]] std::vector<double> blackman_harris_windowed(const std::vector<double>& samples);
+
+/// The largest |X(f)| within [lo_hz, hi_hz] and its frequency; prominence = that value over the
+/// larger of |X| at the interval's two ends (1 when the largest value is at an end: no peak
+/// inside). Throws std::invalid_argument when no line lies in the interval.
+struct SpectralPeak {
+  double frequency_hz = 0.0, amplitude = 0.0, prominence = 0.0;
+};
+[[nodiscard]] SpectralPeak spectral_peak(const Spectrum& spectrum, double lo_hz, double hi_hz);
+
 /// Frequencies of the `count` largest local maxima of |X(f)| within [fmin, fmax], largest first.
 /// A maximum closer than exclusion_ratio·f to a larger one already taken is skipped, so that the
 /// fringes of one broad resonance do not stand for several (0: every local maximum counts).

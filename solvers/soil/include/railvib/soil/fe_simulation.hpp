@@ -55,10 +55,20 @@ struct FeSoilOptions {
   /// spring adds a late 20–40 Hz disturbance to the tram response (docs/theory.md). On for
   /// sustained load changes (a held load creeps on dashpots alone) or static displacements.
   bool infinite_elements = false;
+  /// An absorbing layer of graded mass-proportional damping inside the border (absorbing_layer.hpp),
+  /// next to the dashpots: its thickness L (0: none; half-sphere or box only) and its damping on
+  /// the border a_max [1/s]. Receivers and loaded footprints must lie deeper than L inside.
+  double absorbing_layer_thickness_m = 0.0;
+  double absorbing_layer_damping_per_s = 0.0;
   double duration_s = 0.0;           ///< 0: the duration of the load record
   double snapshot_interval_s = 0.0;  ///< ground-surface snapshots (VTU) every this long; 0: none
   bool volume_snapshots = false;     ///< also the whole soil volume at the same instants
 };
+
+/// The depth of a point inside the truncation of the half-sphere or box of `options` [m]: R − |x|,
+/// or the distance to the nearest truncated face of the box (not the ground surface, nor the
+/// symmetry plane y = 0 of a half model).
+[[nodiscard]] double border_depth_m(const FeSoilOptions& options, const Eigen::Vector3d& x);
 
 /// Reads [soil_fe]; its defaults when the block is absent. A relative mesh_file is taken
 /// relative to `case_directory`.
