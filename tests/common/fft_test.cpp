@@ -178,8 +178,8 @@ TEST(BlackmanHarrisWindow, HasItsCoefficientsAtTheEndsAndTheMiddle) {
 
 TEST(SpectralPeak, BlackmanHarrisFindsAToneTenThousandTimesWeakerTenBinsAway) {
   // sin 2π·25.1t + 1e-4 sin 2π·22.6t over 4 s at 1 kHz (bins 0.25 Hz, zero-padded ×8): the weak
-  // tone lies 10 bins below the strong one, where the Hann window's sidelobes are still about
-  // 80 dB down (−31 dB falling 18 dB per octave), above it, and Blackman–Harris's below 92 dB.
+  // tone (−80 dB) lies 10 bins below the strong one, where the Hann window's sidelobes are about
+  // −70 dB (1/(π·10·(10² − 1)) of the peak), some 10 dB above it, and Blackman–Harris's below −92 dB.
   // The peak of |X| within ±1 Hz of 22.6 Hz must be the weak tone's, within half a bin, and stand
   // above the interval's ends. Control: with the Hann window the largest value there is a sidelobe
   // of the strong tone, more than two bins off.

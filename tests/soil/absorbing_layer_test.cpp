@@ -12,6 +12,7 @@
 #include <string>
 
 #include "disc_reference.hpp"
+#include "railvib/common/case_reader.hpp"
 #include "railvib/common/errors.hpp"
 #include "railvib/soil/fe_simulation.hpp"
 #include "railvib_test.hpp"
@@ -161,7 +162,45 @@ TEST(AbsorbingLayer, AReceiverOrALoadInsideItIsRejected) {
   loads.footprints.front().centre_m = Eigen::Vector2d(15.0, 0.0);
   const std::string load = message_of({{"near", 0.0, 2.0, 0.0}});
   EXPECT_NE(load.find("load 0"), std::string::npos) << load;
-  EXPECT_NE(load.find("absorbing layer"), std::string::npos) << load;
+  EXPECT_NE(load.find("soil_fe.absorbing_layer_thickness_m = 8 m"), std::string::npos) << load;
+}
+
+TEST(AbsorbingLayer, BorderDepthOfTheHalfSphereAndOfTheBoxWithAndWithoutItsSymmetryPlane) {
+  // Closed forms: R − |x| on the half-sphere; on the box the nearest truncated face (x = ±L,
+  // y = ±W or y = W with symmetric_y, z = −depth), never the ground surface nor the plane y = 0.
+  FeSoilOptions sphere;
+  sphere.radius_m = 20.0;
+  EXPECT_DOUBLE_EQ(border_depth_m(sphere, Eigen::Vector3d(3.0, 4.0, 0.0)), 15.0);
+  EXPECT_DOUBLE_EQ(border_depth_m(sphere, Eigen::Vector3d(0.0, 0.0, -12.0)), 8.0);
+  FeSoilOptions box;
+  box.geometry = FeSoilOptions::Geometry::box;
+  box.half_length_m = 10.0;
+  box.half_width_m = 6.0;
+  box.depth_m = 8.0;
+  box.symmetric_y = true;
+  EXPECT_DOUBLE_EQ(border_depth_m(box, Eigen::Vector3d(0.0, 0.5, 0.0)), 5.5);   // y = W nearest
+  EXPECT_DOUBLE_EQ(border_depth_m(box, Eigen::Vector3d(9.0, 1.0, -1.0)), 1.0);  // x = L
+  EXPECT_DOUBLE_EQ(border_depth_m(box, Eigen::Vector3d(0.0, 1.0, -7.5)), 0.5);  // the bottom
+  box.symmetric_y = false;
+  EXPECT_DOUBLE_EQ(border_depth_m(box, Eigen::Vector3d(0.0, -5.0, 0.0)), 1.0);  // y = −W
+}
+
+TEST(AbsorbingLayer, TheBlockRejectsALayerOnAGmshFileAndAHalfSetLayer) {
+  auto errors_of = [](const std::string& text) {
+    CaseDocument d = CaseDocument::parse_string(text, "case.toml");
+    CaseTable root = d.root();
+    (void)read_soil_fe_block(root);
+    return ::testing::PrintToString(d.errors());
+  };
+  const std::string file = errors_of(
+      "[soil_fe]\ngeometry = \"file\"\nmesh_file = \"m.msh\"\nabsorbing_layer_thickness_m = 4\n"
+      "absorbing_layer_damping_per_s = 100\n");
+  EXPECT_NE(file.find("'soil_fe.absorbing_layer_thickness_m'"), std::string::npos) << file;
+  EXPECT_NE(file.find("Gmsh file"), std::string::npos) << file;
+  const std::string half = errors_of("[soil_fe]\nabsorbing_layer_thickness_m = 4\n");
+  EXPECT_NE(half.find("'soil_fe.absorbing_layer_damping_per_s' = 0"), std::string::npos) << half;
+  EXPECT_EQ(errors_of("[soil_fe]\nabsorbing_layer_thickness_m = 4\nabsorbing_layer_damping_per_s = 100\n"),
+            ::testing::PrintToString(std::vector<std::string>{}));
 }
 
 }  // namespace

@@ -119,10 +119,14 @@ double time_of_peak(const CsvTable& table, const std::string& column) {
 }
 
 /// The vehicle's spectra of Fig. 7, from runs of kVehicleSpectraRecordS on a track long enough for
-/// them, at integration tolerances tight enough for the bounce's 1e-5 m/s² at the motor
-/// (kLongRunTolerances: at the case's 1e-4 the low-frequency content of the motor's acceleration
-/// changed by a factor of 2 between two track lengths).
+/// them, at integration tolerances tight enough for the bounce's 1e-5 m/s² at the motor (at the
+/// case's rtol 1e-4 the low-frequency content of the motor's acceleration changed by a factor of 2
+/// between two track lengths; at these, 1e-7 instead of 1e-6 moves the bounce peak by 3 %).
 constexpr double kVehicleSpectraRecordS = 6.0;
+constexpr double kSpectraRelativeTolerance = 1e-6;
+constexpr double kSpectraDisplacementToleranceM = 1e-10;
+constexpr double kSpectraVelocityToleranceMPerS = 1e-7;
+constexpr double kModeFrequencyTolerance = 0.1;  ///< |f_peak / f_mode − 1| of the vehicle's spectra
 constexpr double kVehicleSpectraFmaxHz = 100.0;  ///< the figures' upper frequency
 struct VehicleSpectra {
   /// The motor's (front wheel's) free vibration after the defect: the run minus the same run
@@ -148,14 +152,25 @@ VehicleSpectra vehicle_spectra(const std::string& original, const std::string& n
   const double half_length_m = std::abs(x0) + speed * kVehicleSpectraRecordS + 10.0;
   const double sleepers = std::max(case_number(original, name, "track", "sleeper_count", 100.0),
                                    2.0 * std::ceil(half_length_m / spacing));
-  const std::string long_text = with_case_values(original, name,
-                                                 {{"simulation.duration_s", kVehicleSpectraRecordS},
-                                                  {"track.sleeper_count", sleepers, true},
-                                                  {"simulation.relative_tolerance", 1e-6},
-                                                  {"simulation.displacement_tolerance_m", 1e-10},
-                                                  {"simulation.velocity_tolerance_m_per_s", 1e-7}});
+  const std::string long_text =
+      with_case_values(original, name,
+                       {{"simulation.duration_s", kVehicleSpectraRecordS},
+                        {"track.sleeper_count", sleepers, true},
+                        {"simulation.relative_tolerance", kSpectraRelativeTolerance},
+                        {"simulation.displacement_tolerance_m", kSpectraDisplacementToleranceM},
+                        {"simulation.velocity_tolerance_m_per_s", kSpectraVelocityToleranceMPerS}});
   const std::string reference_text = without_table(long_text, "defect") + "\n[defect]\nkind = \"none\"\n";
   const std::string reference = folder + "_reference";
+  CaseDocument document = CaseDocument::parse_string(original, name);
+  CaseTable root = document.root();
+  auto contact = root.table("contact");
+  const std::string law = contact ? contact->optional_string("law").value_or("linear") : "linear";
+  if (law != "linear") {
+    spdlog::warn(
+        "tram: contact.law = \"{}\": the run minus the run without the defect is then the defect's effect on "
+        "a nonlinear model, not its response alone (exact with the linear law)",
+        law);
+  }
   write_text(dir / (folder + ".toml"), long_text);
   write_text(dir / (reference + ".toml"), reference_text);
   for (const std::string& run : {folder, reference}) {
@@ -169,12 +184,25 @@ VehicleSpectra vehicle_spectra(const std::string& original, const std::string& n
   const CsvTable with_defect = read_csv(dir / folder / "vehicle.csv", columns);
   const CsvTable without = read_csv(dir / reference / "vehicle.csv", columns);
   const auto& t = with_defect.column("time_s");
+  const auto& t_reference = without.column("time_s");
+  if (t.size() != t_reference.size() || t.size() < 2) {
+    throw NumericalError(
+        fmt::format("tram: the {} s track runs {} and {} wrote {} and {} samples: they must match",
+                    kVehicleSpectraRecordS, folder, reference, t.size(), t_reference.size()));
+  }
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    RAILVIB_VERIFY(std::abs(t[i] - t_reference[i]) <= 1e-9, "the two track runs share their output times");
+  }
   const double dt = t[1] - t[0];
   std::vector<double> free, raw;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (t[i] < t_free_s) continue;
     raw.push_back(with_defect.column("front_wheel_az_m_per_s2")[i]);
     free.push_back(raw.back() - without.column("front_wheel_az_m_per_s2")[i]);
+  }
+  if (free.size() < 2) {
+    throw NumericalError(fmt::format("tram: the free vibration from {} s holds no record within the {} s run",
+                                     t_free_s, kVehicleSpectraRecordS));
   }
   const auto spectrum = [dt](std::vector<double> x, bool hann) {
     double mean = 0.0;
@@ -314,21 +342,21 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
       fmt::format("motor acceleration ({}): spectral peak near the pitch mode ({:.2f} Hz) / {:.2f} Hz "
                   "(standing {:.1f}x above the interval's ends)",
                   motor_window, motor_pitch.frequency_hz, pitch, motor_pitch.prominence),
-      motor_pitch.frequency_hz / pitch, 0.1));
+      motor_pitch.frequency_hz / pitch, kModeFrequencyTolerance));
   report.criteria.push_back(validation::ratio_within(
       fmt::format("motor acceleration ({}): spectral peak near the bounce mode ({:.2f} Hz) / {:.2f} Hz "
                   "(standing {:.1f}x above the interval's ends)",
                   motor_window, motor_bounce.frequency_hz, bounce, motor_bounce.prominence),
-      motor_bounce.frequency_hz / bounce, 0.1));
+      motor_bounce.frequency_hz / bounce, kModeFrequencyTolerance));
   report.criteria.push_back(validation::ratio_within(
       fmt::format(
           "carbody acceleration (Hann over {:.1f} s): spectral peak near the bounce mode ({:.2f} Hz) / "
           "{:.2f} Hz (standing {:.1f}x above the interval's ends)",
           kVehicleSpectraRecordS, body_bounce.frequency_hz, bounce, body_bounce.prominence),
-      body_bounce.frequency_hz / bounce, 0.1));
+      body_bounce.frequency_hz / bounce, kModeFrequencyTolerance));
   // Control: with the carbody's mass doubled the bounce falls by √2, and the motor's peak must
   // follow it (a window artefact or a mode of the track would stay put): within 10 % of the new
-  // bounce, and so 30 % from the nominal one.
+  // bounce, which lies 29 % below the nominal one.
   const double carbody_mass = case_number(original, name, "vehicle", "carbody_mass_kg");
   const VehicleSpectra heavy =
       vehicle_spectra(with_case_values(original, name, {{"vehicle.carbody_mass_kg", 2.0 * carbody_mass}}),
@@ -337,9 +365,9 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
       spectral_peak(heavy.motor_free, 0.5 * heavy.bounce_hz, 1.5 * heavy.bounce_hz);
   report.criteria.push_back(validation::ratio_within(
       fmt::format("control, carbody mass doubled: the motor's peak near the bounce ({:.2f} Hz) follows the "
-                  "new bounce {:.2f} Hz (the nominal is {:.2f} Hz)",
+                  "new bounce {:.2f} Hz (the nominal bounce is {:.2f} Hz)",
                   heavy_bounce.frequency_hz, heavy.bounce_hz, bounce),
-      heavy_bounce.frequency_hz / heavy.bounce_hz, 0.1));
+      heavy_bounce.frequency_hz / heavy.bounce_hz, kModeFrequencyTolerance));
   std::vector<double> f_motor, a_motor_free, a_motor_raw, f_body, a_body;
   for (std::size_t k = 0; k < spectra.motor_free.frequency_hz.size(); ++k) {
     if (spectra.motor_free.frequency_hz[k] > kVehicleSpectraFmaxHz) break;

@@ -1,9 +1,11 @@
 #include "railvib/common/fft.hpp"
 
 #include <fftw3.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -137,9 +139,19 @@ SpectralPeak spectral_peak(const Spectrum& s, double lo_hz, double hi_hz) {
       best.frequency_hz = f;
     }
   }
-  if (at_lo < 0.0) throw std::invalid_argument("spectral_peak: no spectral line in the interval");
+  if (at_lo < 0.0) {
+    const double top = s.frequency_hz.empty() ? 0.0 : s.frequency_hz.back();
+    const double df = s.frequency_hz.size() > 1 ? s.frequency_hz[1] - s.frequency_hz[0] : 0.0;
+    throw std::invalid_argument(fmt::format(
+        "spectral_peak: [{}, {}] Hz holds no spectral line (the spectrum spans 0-{} Hz at df = {} Hz)", lo_hz,
+        hi_hz, top, df));
+  }
   const double ends = std::max(at_lo, at_hi);
-  best.prominence = ends > 0.0 ? best.amplitude / ends : 1.0;
+  if (ends > 0.0) {
+    best.prominence = best.amplitude / ends;
+  } else {
+    best.prominence = best.amplitude > 0.0 ? std::numeric_limits<double>::infinity() : 1.0;
+  }
   return best;
 }
 

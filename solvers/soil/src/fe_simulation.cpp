@@ -112,6 +112,12 @@ FeSoilOptions read_soil_fe_block(CaseTable& root, const std::filesystem::path& c
                          "\"hemisphere\" or \"box\"); set it to 0 for a Gmsh file",
                          o.absorbing_layer_thickness_m));
   }
+  if ((o.absorbing_layer_thickness_m > 0.0) != (o.absorbing_layer_damping_per_s > 0.0)) {
+    t->error(
+        "absorbing_layer_damping_per_s",
+        fmt::format("= {} with absorbing_layer_thickness_m = {}: set both above 0 for a layer, or both to 0",
+                    o.absorbing_layer_damping_per_s, o.absorbing_layer_thickness_m));
+  }
   o.duration_s = t->number("duration_s", o.duration_s, Bounds::non_negative());
   o.snapshot_interval_s = t->number("snapshot_interval_s", o.snapshot_interval_s, Bounds::non_negative());
   o.volume_snapshots = t->boolean("volume_snapshots", o.volume_snapshots);
@@ -242,7 +248,19 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
           r.name, r.x_m, r.y_m, r.z_m, distance, o.radius_m));
     }
   }
+  if (!(o.absorbing_layer_thickness_m >= 0.0) || !(o.absorbing_layer_damping_per_s >= 0.0)) {
+    throw InvalidInput(
+        fmt::format("soil_fe.absorbing_layer_thickness_m = {} m, absorbing_layer_damping_per_s = {} 1/s: "
+                    "both must be >= 0",
+                    o.absorbing_layer_thickness_m, o.absorbing_layer_damping_per_s));
+  }
   const bool absorbing = o.absorbing_layer_thickness_m > 0.0 && o.absorbing_layer_damping_per_s > 0.0;
+  if (absorbing && o.geometry == FeSoilOptions::Geometry::file) {
+    throw InvalidInput(fmt::format(
+        "soil_fe.absorbing_layer_thickness_m = {} m with geometry = \"file\": the absorbing layer needs the "
+        "border of a half-sphere or a box; set it to 0 for a Gmsh file",
+        o.absorbing_layer_thickness_m));
+  }
   if (absorbing) {
     for (const Receiver& r : receivers) {
       const double depth = border_depth_m(o, Eigen::Vector3d(r.x_m, r.y_m, r.z_m));
@@ -278,13 +296,23 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
           "true assumes: centre it on y = 0 with an angle of 0 or 90 deg, or set symmetric_y = false",
           s, fp.centre_m.x(), fp.centre_m.y(), fp.angle_rad * 180.0 / std::numbers::pi));
     }
-    if (absorbing && change[s] > 1e-3 * largest_change &&
-        border_depth_m(o, Eigen::Vector3d(fp.centre_m.x(), fp.centre_m.y(), 0.0)) <
-            o.absorbing_layer_thickness_m) {
-      throw InvalidInput(fmt::format(
-          "load {} at ({}, {}) m carries a force change of {:.4g} N within the FE border's absorbing layer "
-          "(soil_fe.absorbing_layer_thickness_m = {} m): thin the layer or enlarge the domain ({})",
-          s, fp.centre_m.x(), fp.centre_m.y(), change[s], o.absorbing_layer_thickness_m, domain_keys(o)));
+    if (absorbing && change[s] > 1e-3 * largest_change) {
+      // The footprint's farthest point from its centre: a load reaching into the layer is damped.
+      const double reach = fp.shape == Footprint::Shape::disc ? fp.radius_m
+                           : fp.shape == Footprint::Shape::rectangle
+                               ? 0.5 * std::hypot(fp.length_m, fp.width_m)
+                               : 0.0;
+      const double depth = border_depth_m(o, Eigen::Vector3d(fp.centre_m.x(), fp.centre_m.y(), 0.0)) - reach;
+      if (depth < o.absorbing_layer_thickness_m) {
+        throw InvalidInput(
+            fmt::format("load {} at ({}, {}) m carries a force change of {:.4g} N and reaches {:.3g} m "
+                        "inside the FE border, "
+                        "within its absorbing layer (soil_fe.absorbing_layer_thickness_m = {} m): thin the "
+                        "layer or enlarge "
+                        "the domain ({})",
+                        s, fp.centre_m.x(), fp.centre_m.y(), change[s], depth, o.absorbing_layer_thickness_m,
+                        domain_keys(o)));
+      }
     }
     load_weights.push_back(footprint_weights(surface, fp));
     double share = 0.0;

@@ -40,7 +40,8 @@ struct Spectrum {
 
 /// The largest |X(f)| within [lo_hz, hi_hz] and its frequency; prominence = that value over the
 /// larger of |X| at the interval's two ends (1 when the largest value is at an end: no peak
-/// inside). Throws std::invalid_argument when no line lies in the interval.
+/// inside; infinite when both ends are 0 and it is not). Throws std::invalid_argument when no line
+/// lies in the interval.
 struct SpectralPeak {
   double frequency_hz = 0.0, amplitude = 0.0, prominence = 0.0;
 };

@@ -11,8 +11,9 @@
 // exactly there. A wave of speed c that crosses the layer twice keeps about
 //   exp(−∫ a/c dd) = exp(−a_max L / (3c))
 // of its amplitude (for a ≪ ω the amplitude decays at a/(2c) per metre); the quadratic grading
-// keeps the layer's own reflection small. The damping is stable in central differences at any
-// a (it enters M/Δt ± ½ a M, explicit_dynamics.hpp).
+// keeps the layer's own reflection small, as long as L is not much below a wavelength. The damping
+// is stable in central differences at any a (it enters M/Δt ± ½ a M, explicit_dynamics.hpp);
+// it is accurate for a Δt ≪ 2 (the shipped trial: 300 1/s × 2.9e-4 s = 0.09).
 #pragma once
 
 #include <Eigen/Dense>
