@@ -126,9 +126,6 @@ constexpr double kVehicleSpectraRecordS = 6.0;
 constexpr double kSpectraRelativeTolerance = 1e-6;
 constexpr double kSpectraDisplacementToleranceM = 1e-10;
 constexpr double kSpectraVelocityToleranceMPerS = 1e-7;
-/// Output every 0.5 ms (Nyquist 1 kHz, ten times the figures' band): a fifth of the case's 0.1 ms
-/// output, 41 MB per run instead of 201 MB (mostly the 204 sleepers' forces), the integration unchanged.
-constexpr double kSpectraOutputStepS = 5e-4;
 constexpr double kModeFrequencyTolerance = 0.1;  ///< |f_peak / f_mode − 1| of the vehicle's spectra
 constexpr double kVehicleSpectraFmaxHz = 100.0;  ///< the figures' upper frequency
 struct VehicleSpectra {
@@ -158,7 +155,6 @@ VehicleSpectra vehicle_spectra(const std::string& original, const std::string& n
   const std::string long_text =
       with_case_values(original, name,
                        {{"simulation.duration_s", kVehicleSpectraRecordS},
-                        {"simulation.output_step_s", kSpectraOutputStepS},
                         {"track.sleeper_count", sleepers, true},
                         {"simulation.relative_tolerance", kSpectraRelativeTolerance},
                         {"simulation.displacement_tolerance_m", kSpectraDisplacementToleranceM},
