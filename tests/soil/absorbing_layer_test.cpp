@@ -62,19 +62,12 @@ std::vector<LateEcho> late_echoes(const FeSoilOptions& options, const std::vecto
   constexpr double kDtS = 2e-4, kPulseS = 0.04, kPeakN = 1e4, kRadiusM = 0.5;
   auto profile = test::homogeneous();
   profile[0].damping_ratio = 0.0002;
-  FeLoads loads;
-  loads.from_rest = true;
-  loads.dt_s = kDtS;
-  Footprint disc;
-  disc.shape = Footprint::Shape::disc;
-  disc.radius_m = kRadiusM;
-  loads.footprints = {disc};
   std::vector<double> f;
   for (std::size_t i = 0; static_cast<double>(i) * kDtS <= duration_s + 1e-12; ++i) {
     const double t = static_cast<double>(i) * kDtS;
     f.push_back(t < kPulseS ? kPeakN * std::pow(std::sin(std::numbers::pi * t / kPulseS), 2) : 0.0);
   }
-  loads.forces_n = {f};
+  const FeLoads loads = test::disc_loads(f, kDtS, kRadiusM);
   std::vector<Receiver> receivers;
   for (double r : distances_m) receivers.push_back({"r", 0.0, r, 0.0});
   const FeRunResult fe = run_fe_soil(profile, options, loads, receivers);

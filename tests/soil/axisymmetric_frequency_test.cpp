@@ -1,5 +1,5 @@
-// The axisymmetric model against the analytical halfspace of this suite, the paper's validation
-// case: a 0.5 m disc on the homogeneous soil (E 250 MPa, ν 0.3, ρ 1500 kg/m³).
+// The axisymmetric model against the analytical halfspace of this suite: the paper's validation
+// case (a 0.5 m disc on the homogeneous soil, E 250 MPa, ν 0.3, ρ 1500 kg/m³) and its layered site.
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -110,6 +110,79 @@ TEST(AxisymmetricFrequency, ThePapersSoilWithAMatchedLayerMatchesTheHalfspaceFro
               worst_dashpots);
   EXPECT_LT(worst, 0.05);
   EXPECT_GT(worst_dashpots, 0.1);
+}
+
+/// The largest |ratio − 1| of |u_r| and of |u_z| over the frequencies.
+struct ComponentErrors {
+  double radial = 0.0, vertical = 0.0;
+};
+
+/// `fe`'s (u_r, u_z) at one distance against the halfspace's `reference` there, frequency by
+/// frequency (result[frequency][0] of the two sweeps).
+ComponentErrors component_errors(const std::vector<std::vector<Eigen::Vector2cd>>& fe,
+                                 const std::vector<std::vector<Eigen::Matrix3cd>>& reference,
+                                 const std::vector<double>& frequencies, bool print) {
+  ComponentErrors worst;
+  for (std::size_t k = 0; k < frequencies.size(); ++k) {
+    const Eigen::Matrix3cd& h = reference[k][0];
+    const double radial = std::abs(fe[k][0].x()) / std::abs(h(0, 2));
+    const double vertical = std::abs(fe[k][0].y()) / std::abs(h(2, 2));
+    worst.radial = std::max(worst.radial, std::abs(radial - 1.0));
+    worst.vertical = std::max(worst.vertical, std::abs(vertical - 1.0));
+    if (print) {
+      std::printf("%5.1f Hz: |u_r| FE / halfspace %.4f (|u_r/u_z| %.3f), |u_z| %.4f\n", frequencies[k],
+                  radial, std::abs(h(0, 2) / h(2, 2)), vertical);
+    }
+  }
+  return worst;
+}
+
+TEST(AxisymmetricFrequency, TheLayeredSitesRadialAndVerticalResponseAt8mMatchTheHalfspace) {
+  // The horizontal response of the layered site, checked independently of the 3D FE: the
+  // halfspace's u_r and u_z at 8 m of a 0.5 m disc on 2.5 m of E 120 MPa over E 704 MPa (β
+  // 0.0003) against the axisymmetric model with a matched layer, 6–22 Hz (the tram's low 1/3-
+  // octave bands at 8 m, where u_r/u_z peaks at 1.3 near 17 Hz). Meshes: max(3 λ_R, 12 m) of the
+  // bottom layer's Rayleigh wavelength, a matched layer of one such λ_R, elements of 1/12 of the
+  // top layer's λ_R (at most 0.5 m). Measured: within 2.1 % (u_r) and 2.9 % (u_z), the largest
+  // at 22 Hz; the error grows with frequency, as the mesh's dispersion does (8 % at 28 Hz).
+  // Control: the reference of a top layer 20 % thicker (3 m) is missed by more than 10 %
+  // (measured 23 % and 63 %; with 10 % thicker the radial error is only 8 %).
+  auto profile = test::paper_layered();
+  for (auto& l : profile) l.damping_ratio = 0.0003;
+  auto thicker = profile;
+  thicker.front().thickness_m *= 1.2;
+  std::vector<double> frequencies;
+  for (double f = 6.0; f <= 22.0 + 1e-9; f += 2.0) frequencies.push_back(f);
+  std::vector<halfspace::ComplexFrequency> omegas;
+  for (double f : frequencies) omegas.emplace_back(2.0 * std::numbers::pi * f, 0.0);
+  halfspace::SurfaceLoad disc;
+  disc.shape = halfspace::SurfaceLoad::Shape::disc;
+  disc.radius_m = 0.5;
+  const std::vector<Eigen::Vector2d> at_8m{Eigen::Vector2d(8.0, 0.0)};
+  const auto reference = halfspace::frequency_sweep(profile, omegas, disc, at_8m, {true, true, false});
+  const auto thicker_reference =
+      halfspace::frequency_sweep(thicker, omegas, disc, at_8m, {true, true, false});
+  auto mesh = [&](double f) {
+    const double top = 0.9274 * profile.front().shear_wave_speed_m_per_s() / f;
+    const double bottom = 0.9274 * profile.back().shear_wave_speed_m_per_s() / f;
+    AxisymmetricMeshSpec spec;
+    spec.radius_m = spec.depth_m = std::max(3.0 * bottom, 12.0);
+    spec.element_size_m = std::min(top / 12.0, 0.5);
+    spec.load_radius_m = 0.5;
+    spec.pml_thickness_m = bottom;
+    return spec;
+  };
+  const auto fe = axisymmetric_surface_frequency_sweep(profile, frequencies, mesh, {8.0});
+  const ComponentErrors worst = component_errors(fe, reference, frequencies, true);
+  const ComponentErrors control = component_errors(fe, thicker_reference, frequencies, false);
+  std::printf(
+      "layered site at 8 m, 6–22 Hz: worst |u_r| error %.4f, |u_z| %.4f; against the thicker top layer "
+      "%.4f, %.4f\n",
+      worst.radial, worst.vertical, control.radial, control.vertical);
+  EXPECT_LT(worst.radial, 0.04);
+  EXPECT_LT(worst.vertical, 0.04);
+  EXPECT_GT(control.radial, 0.1);
+  EXPECT_GT(control.vertical, 0.1);
 }
 
 TEST(AxisymmetricTime, DiscPulseMatchesTheHalfspaceReferenceAt2And8m) {

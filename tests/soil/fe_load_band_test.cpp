@@ -62,15 +62,7 @@ std::vector<double> hann_pulse() {
 }
 
 FeLoads disc_loads(const std::vector<double>& force_n) {
-  FeLoads loads;
-  loads.from_rest = true;
-  loads.dt_s = kDtS;
-  Footprint disc;
-  disc.shape = Footprint::Shape::disc;
-  disc.radius_m = kDiscRadiusM;
-  loads.footprints = {disc};
-  loads.forces_n = {force_n};
-  return loads;
+  return test::disc_loads(force_n, kDtS, kDiscRadiusM);
 }
 
 /// The share of Σ|X(f)|² above `frequency_hz` of a record that is 0 before and after it (zero-

@@ -193,6 +193,13 @@ VehicleSpectra vehicle_spectra(const std::string& original, const std::string& n
   for (std::size_t i = 0; i < t.size(); ++i) {
     RAILVIB_VERIFY(std::abs(t[i] - t_reference[i]) <= 1e-9, "the two track runs share their output times");
   }
+  // The spectra need the vehicle alone: the long runs' sleeper forces (some 190 MB each at the
+  // 0.1 ms output) are dropped to keep the suite's folder small. `railvib track` on the kept case
+  // file (dir/<run>.toml) writes them again.
+  for (const std::string& run : {folder, reference}) {
+    std::error_code ignored;
+    fs::remove(dir / run / "sleeper_forces.csv", ignored);
+  }
   const double dt = t[1] - t[0];
   std::vector<double> free, raw;
   for (std::size_t i = 0; i < t.size(); ++i) {

@@ -538,10 +538,12 @@ void pml_element(const std::array<Eigen::Vector2d, 4>& x, const Elasticity& m, C
 
 }  // namespace
 
-std::vector<std::complex<double>> axisymmetric_vertical_flexibility(const AxisymmetricModel& model,
-                                                                    const std::vector<SoilLayer>& profile,
-                                                                    double omega,
-                                                                    const std::vector<double>& receivers_m) {
+namespace {
+
+/// The nodal displacements (u_r, u_z per node, z up) under the disc's 1 N at ω > 0:
+/// (K* + iωC − ω²M) u = F, u = 0 on the fixed DOFs.
+Eigen::VectorXcd harmonic_displacements(const AxisymmetricModel& model, const std::vector<SoilLayer>& profile,
+                                        double omega) {
   RAILVIB_VERIFY(omega > 0.0, "angular frequency must be > 0");
   const Eigen::Index dofs = model.mass_kg_per_rad.size();
   Eigen::SparseMatrix<Complex> a(dofs, dofs);
@@ -596,16 +598,36 @@ std::vector<std::complex<double>> axisymmetric_vertical_flexibility(const Axisym
         fmt::format("axisymmetric frequency response at {:.4g} Hz: the system matrix is singular",
                     omega / (2.0 * std::numbers::pi)));
   }
-  const Eigen::VectorXcd u = lu.solve(f);
-  const AxisymmetricMesh& mesh = model.mesh;
-  std::vector<Complex> out;
+  return lu.solve(f);
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2cd> axisymmetric_surface_flexibility(const AxisymmetricModel& model,
+                                                               const std::vector<SoilLayer>& profile,
+                                                               double omega,
+                                                               const std::vector<double>& receivers_m) {
+  const Eigen::VectorXcd u = harmonic_displacements(model, profile, omega);
+  std::vector<Eigen::Vector2cd> out;
   for (double r : receivers_m) {
-    const SurfacePoint p = surface_point(mesh, r);
-    const auto n0 = p.first, n1 = p.second;
-    const double w = p.weight;
-    out.push_back(-((1.0 - w) * u[static_cast<Eigen::Index>(2 * n0 + 1)] +
-                    w * u[static_cast<Eigen::Index>(2 * n1 + 1)]));
+    const SurfacePoint p = surface_point(model.mesh, r);
+    auto at = [&](std::size_t node, int component) {
+      return u[static_cast<Eigen::Index>(2 * node + component)];
+    };
+    const Complex radial = (1.0 - p.weight) * at(p.first, 0) + p.weight * at(p.second, 0);
+    const Complex up = (1.0 - p.weight) * at(p.first, 1) + p.weight * at(p.second, 1);
+    out.emplace_back(radial, -up);
   }
+  return out;
+}
+
+std::vector<std::complex<double>> axisymmetric_vertical_flexibility(const AxisymmetricModel& model,
+                                                                    const std::vector<SoilLayer>& profile,
+                                                                    double omega,
+                                                                    const std::vector<double>& receivers_m) {
+  std::vector<Complex> out;
+  for (const Eigen::Vector2cd& u : axisymmetric_surface_flexibility(model, profile, omega, receivers_m))
+    out.push_back(u.y());
   return out;
 }
 
@@ -656,10 +678,10 @@ std::vector<double> axisymmetric_static_vertical_displacement(const Axisymmetric
   return out;
 }
 
-std::vector<std::vector<std::complex<double>>> axisymmetric_frequency_sweep(
+std::vector<std::vector<Eigen::Vector2cd>> axisymmetric_surface_frequency_sweep(
     const std::vector<SoilLayer>& profile, const std::vector<double>& frequencies_hz,
     const std::function<AxisymmetricMeshSpec(double)>& mesh_for, const std::vector<double>& receivers_m) {
-  std::vector<std::vector<std::complex<double>>> out(frequencies_hz.size());
+  std::vector<std::vector<Eigen::Vector2cd>> out(frequencies_hz.size());
   std::exception_ptr failure;
   const auto count = static_cast<long>(frequencies_hz.size());
 #pragma omp parallel for schedule(dynamic)
@@ -668,13 +690,25 @@ std::vector<std::vector<std::complex<double>>> axisymmetric_frequency_sweep(
       const double f = frequencies_hz[static_cast<std::size_t>(k)];
       const AxisymmetricModel model = axisymmetric_model(mesh_for(f), profile);
       out[static_cast<std::size_t>(k)] =
-          axisymmetric_vertical_flexibility(model, profile, 2.0 * std::numbers::pi * f, receivers_m);
+          axisymmetric_surface_flexibility(model, profile, 2.0 * std::numbers::pi * f, receivers_m);
     } catch (...) {
 #pragma omp critical
       failure = std::current_exception();
     }
   }
   if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
+std::vector<std::vector<std::complex<double>>> axisymmetric_frequency_sweep(
+    const std::vector<SoilLayer>& profile, const std::vector<double>& frequencies_hz,
+    const std::function<AxisymmetricMeshSpec(double)>& mesh_for, const std::vector<double>& receivers_m) {
+  std::vector<std::vector<std::complex<double>>> out;
+  for (const auto& at_frequency :
+       axisymmetric_surface_frequency_sweep(profile, frequencies_hz, mesh_for, receivers_m)) {
+    out.emplace_back();
+    for (const Eigen::Vector2cd& u : at_frequency) out.back().push_back(u.y());
+  }
   return out;
 }
 

@@ -192,10 +192,20 @@ struct AxisymmetricModel {
 [[nodiscard]] std::vector<double> axisymmetric_static_vertical_displacement(
     const AxisymmetricModel& model, const std::vector<double>& receivers_m);
 
+/// Both surface components per newton of the downward disc load at the surface distances
+/// `receivers_m` (linear between surface nodes), at ω [rad/s] > 0: (u_r outward, u_z positive
+/// down) [m/N]; u_z is axisymmetric_vertical_flexibility's.
+[[nodiscard]] std::vector<Eigen::Vector2cd> axisymmetric_surface_flexibility(
+    const AxisymmetricModel& model, const std::vector<SoilLayer>& profile, double angular_frequency_rad_per_s,
+    const std::vector<double>& receivers_m);
 /// axisymmetric_vertical_flexibility at each of `frequencies_hz`, each on its own mesh
 /// (`mesh_for(f)`: a domain and element size adapted to the wavelength), in parallel over the
 /// frequencies (OpenMP, dynamic schedule): result[frequency][receiver].
 [[nodiscard]] std::vector<std::vector<std::complex<double>>> axisymmetric_frequency_sweep(
+    const std::vector<SoilLayer>& profile, const std::vector<double>& frequencies_hz,
+    const std::function<AxisymmetricMeshSpec(double)>& mesh_for, const std::vector<double>& receivers_m);
+/// The same sweep with both surface components (axisymmetric_surface_flexibility).
+[[nodiscard]] std::vector<std::vector<Eigen::Vector2cd>> axisymmetric_surface_frequency_sweep(
     const std::vector<SoilLayer>& profile, const std::vector<double>& frequencies_hz,
     const std::function<AxisymmetricMeshSpec(double)>& mesh_for, const std::vector<double>& receivers_m);
 
