@@ -126,6 +126,12 @@ constexpr double kVehicleSpectraRecordS = 6.0;
 constexpr double kSpectraRelativeTolerance = 1e-6;
 constexpr double kSpectraDisplacementToleranceM = 1e-10;
 constexpr double kSpectraVelocityToleranceMPerS = 1e-7;
+/// The heavy-carbody control's velocity atol: at 1e-7 m/s its runs need 100 000 steps and 70 000-
+/// 80 000 error-test failures (126-144 s each, against 20 s for the shipped vehicle); at 1e-6 m/s
+/// 14 000-23 000 steps (4-5 s), and its peak is 1.21 Hz for the bounce's 1.20 Hz. The shipped
+/// vehicle keeps 1e-7: at 1e-6 its peak moves from 1.67 Hz to 1.76 Hz, away from the damped
+/// frequency f_n sqrt(1 - zeta^2) = 1.67 Hz (docs/theory.md).
+constexpr double kControlSpectraVelocityToleranceMPerS = 1e-6;
 constexpr double kModeFrequencyTolerance = 0.1;  ///< |f_peak / f_mode − 1| of the vehicle's spectra
 constexpr double kVehicleSpectraFmaxHz = 100.0;  ///< the figures' upper frequency
 struct VehicleSpectra {
@@ -142,9 +148,10 @@ struct VehicleSpectra {
 
 /// Runs the track twice (with and without the defect) in dir/<folder> and dir/<folder>_reference and
 /// returns the spectra and the vehicle's modes; `t_free_s` is the start of the free vibration (the
-/// rear wheel's impact).
+/// rear wheel's impact), `velocity_tolerance_m_per_s` the runs' IDA atol of the velocities.
 VehicleSpectra vehicle_spectra(const std::string& original, const std::string& name, const fs::path& dir,
-                               const std::string& folder, double t_free_s) {
+                               const std::string& folder, double t_free_s,
+                               double velocity_tolerance_m_per_s) {
   const double speed = case_number(original, name, "vehicle", "speed_m_per_s");
   const double x0 = case_number(original, name, "vehicle", "front_axle_start_x_m", 0.0);
   const double spacing = case_number(original, name, "track", "sleeper_spacing_m");
@@ -158,7 +165,7 @@ VehicleSpectra vehicle_spectra(const std::string& original, const std::string& n
                         {"track.sleeper_count", sleepers, true},
                         {"simulation.relative_tolerance", kSpectraRelativeTolerance},
                         {"simulation.displacement_tolerance_m", kSpectraDisplacementToleranceM},
-                        {"simulation.velocity_tolerance_m_per_s", kSpectraVelocityToleranceMPerS}});
+                        {"simulation.velocity_tolerance_m_per_s", velocity_tolerance_m_per_s}});
   const std::string reference_text = without_table(long_text, "defect") + "\n[defect]\nkind = \"none\"\n";
   const std::string reference = folder + "_reference";
   CaseDocument document = CaseDocument::parse_string(original, name);
@@ -338,7 +345,8 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   // contact force swings by some 70 N), about 1e-5 m/s² against the pitch's 1e-2. It shows in the
   // motor's free vibration after the defect (free_vibration_spectra). The carbody's spectrum
   // (Hann over the whole record) shows the bounce for comparison.
-  const VehicleSpectra spectra = vehicle_spectra(original, name, dir, "track_long", t_rear);
+  const VehicleSpectra spectra =
+      vehicle_spectra(original, name, dir, "track_long", t_rear, kSpectraVelocityToleranceMPerS);
   const double bounce = spectra.bounce_hz, pitch = spectra.pitch_hz;
   const SpectralPeak motor_pitch = spectral_peak(spectra.motor_free, 0.7 * pitch, 1.3 * pitch);
   const SpectralPeak motor_bounce = spectral_peak(spectra.motor_free, 0.5 * bounce, 1.5 * bounce);
@@ -363,17 +371,18 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
       body_bounce.frequency_hz / bounce, kModeFrequencyTolerance));
   // Control: with the carbody's mass doubled the bounce falls by √2, and the motor's peak must
   // follow it (a window artefact or a mode of the track would stay put): within 10 % of the new
-  // bounce, which lies 29 % below the nominal one.
+  // bounce, which lies 29 % below the nominal one. Its runs use a looser velocity atol
+  // (kControlSpectraVelocityToleranceMPerS): the doubled carbody is 30 times slower at 1e-7 m/s.
   const double carbody_mass = case_number(original, name, "vehicle", "carbody_mass_kg");
   const VehicleSpectra heavy =
       vehicle_spectra(with_case_values(original, name, {{"vehicle.carbody_mass_kg", 2.0 * carbody_mass}}),
-                      name, dir, "track_long_heavy_carbody", t_rear);
+                      name, dir, "track_long_heavy_carbody", t_rear, kControlSpectraVelocityToleranceMPerS);
   const SpectralPeak heavy_bounce =
       spectral_peak(heavy.motor_free, 0.5 * heavy.bounce_hz, 1.5 * heavy.bounce_hz);
   report.criteria.push_back(validation::ratio_within(
-      fmt::format("control, carbody mass doubled: the motor's peak near the bounce ({:.2f} Hz) follows the "
-                  "new bounce {:.2f} Hz (the nominal bounce is {:.2f} Hz)",
-                  heavy_bounce.frequency_hz, heavy.bounce_hz, bounce),
+      fmt::format("control, carbody mass doubled (velocity atol {:g} m/s): the motor's peak near the bounce "
+                  "({:.2f} Hz) follows the new bounce {:.2f} Hz (the nominal bounce is {:.2f} Hz)",
+                  kControlSpectraVelocityToleranceMPerS, heavy_bounce.frequency_hz, heavy.bounce_hz, bounce),
       heavy_bounce.frequency_hz / heavy.bounce_hz, kModeFrequencyTolerance));
   std::vector<double> f_motor, a_motor_free, a_motor_raw, f_body, a_body;
   for (std::size_t k = 0; k < spectra.motor_free.frequency_hz.size(); ++k) {
