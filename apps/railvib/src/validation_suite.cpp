@@ -121,16 +121,17 @@ double time_of_peak(const CsvTable& table, const std::string& column) {
 /// The vehicle's spectra of Fig. 7, from runs of kVehicleSpectraRecordS on a track long enough for
 /// them, at integration tolerances tight enough for the bounce's 1e-5 m/s² at the motor (at the
 /// case's rtol 1e-4 the low-frequency content of the motor's acceleration changed by a factor of 2
-/// between two track lengths; at these, 1e-7 instead of 1e-6 moves the bounce peak by 3 %).
+/// between two track lengths; at these, an rtol of 1e-7 instead of 1e-6 moves the bounce peak by 3 %).
 constexpr double kVehicleSpectraRecordS = 6.0;
 constexpr double kSpectraRelativeTolerance = 1e-6;
 constexpr double kSpectraDisplacementToleranceM = 1e-10;
 constexpr double kSpectraVelocityToleranceMPerS = 1e-7;
 /// The heavy-carbody control's velocity atol: at 1e-7 m/s its runs need 100 000 steps and 70 000-
 /// 80 000 error-test failures (126-144 s each, against 20 s for the shipped vehicle); at 1e-6 m/s
-/// 14 000-23 000 steps (4-5 s), and its peak is 1.21 Hz for the bounce's 1.20 Hz. The shipped
-/// vehicle keeps 1e-7: at 1e-6 its peak moves from 1.67 Hz to 1.76 Hz, away from the damped
-/// frequency f_n sqrt(1 - zeta^2) = 1.67 Hz (docs/theory.md).
+/// 14 000-23 000 steps (4-7 s), and its peak is 1.21 Hz for the bounce's 1.20 Hz (1.16 Hz at 1e-7).
+/// The shipped vehicle keeps 1e-7: at 1e-6 its peak moves from 1.67 Hz to 1.76 Hz (+5 %), away from
+/// the damped frequency f_n sqrt(1 - zeta^2) = 1.67 Hz; the control's peak carries the same bias,
+/// about half of its 10 % (docs/theory.md). It still tells 1.20 Hz from the nominal 1.70 Hz.
 constexpr double kControlSpectraVelocityToleranceMPerS = 1e-6;
 constexpr double kModeFrequencyTolerance = 0.1;  ///< |f_peak / f_mode − 1| of the vehicle's spectra
 constexpr double kVehicleSpectraFmaxHz = 100.0;  ///< the figures' upper frequency
@@ -372,7 +373,7 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   // Control: with the carbody's mass doubled the bounce falls by √2, and the motor's peak must
   // follow it (a window artefact or a mode of the track would stay put): within 10 % of the new
   // bounce, which lies 29 % below the nominal one. Its runs use a looser velocity atol
-  // (kControlSpectraVelocityToleranceMPerS): the doubled carbody is 30 times slower at 1e-7 m/s.
+  // (kControlSpectraVelocityToleranceMPerS): at 1e-7 m/s its runs take 20-30 times as long.
   const double carbody_mass = case_number(original, name, "vehicle", "carbody_mass_kg");
   const VehicleSpectra heavy =
       vehicle_spectra(with_case_values(original, name, {{"vehicle.carbody_mass_kg", 2.0 * carbody_mass}}),
