@@ -7,6 +7,13 @@ function(railvib_set_warnings target)
                          -Woverloaded-virtual -Wconversion -Wno-sign-conversion
                          -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
   target_compile_features(${target} PUBLIC cxx_std_20)
+  # GCC 12's AVX-512 intrinsics raise false (maybe-)uninitialized warnings inside Eigen's
+  # reductions (GCC bug 105593, fixed in GCC 13) when the build targets an AVX-512 machine; a
+  # RAILVIB_ARCH=none build keeps both warnings.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13
+     AND NOT RAILVIB_ARCH STREQUAL "none")
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+  endif()
 endfunction()
 
 # railvib_add_library(<name> SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...]):

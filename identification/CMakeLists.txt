@@ -8,5 +8,11 @@ railvib_add_library(identification
     src/track_fit.cpp
     src/track_receptance_model.cpp
     src/soil_fit.cpp
+    src/gradient_probe.cpp
   PUBLIC_LIBS railvib::common railvib::vehicle_track railvib::halfspace Eigen3::Eigen
   PRIVATE_LIBS Ceres::ceres OpenMP::OpenMP_CXX fmt::fmt)
+# The one unit that frees Eigen matrices Debian's Ceres allocated is built for generic x86-64,
+# as the library is (src/gradient_probe.hpp: Eigen's heap alignment follows the instruction set).
+if(NOT RAILVIB_ARCH STREQUAL "none")
+  set_source_files_properties(src/gradient_probe.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
+endif()

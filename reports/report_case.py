@@ -244,6 +244,18 @@ def run_limits(folder: Path, run: dict) -> list[str]:
                        f"the soil method's band limit (threshold {100 * band.get('threshold_share', 0.05):.0f} %). "
                        f"Peak values (PPV, f_dom) depend on the band limit and are lower than converged ones; "
                        f"the one-third-octave levels below {low:.0f} Hz are not affected (run.json, band_limit).")
+    convergence = band.get("convergence") or {}
+    if convergence.get("automatic") and convergence.get("converged") is False:
+        out.append(f"The halfspace band did not converge below its ceiling of {convergence.get('ceiling_hz')} Hz: "
+                   f"{', '.join(convergence.get('unconverged_receivers', []))} still changed on the last raise; their "
+                   f"peak values are those at the ceiling (run.json, band_limit.convergence).")
+    comparison = band.get("fe_against_converged_halfspace") or {}
+    ratios = [r.get("fe_to_halfspace_ppv_ratio") for r in (comparison.get("receivers") or {}).values()]
+    ratios = [x for x in ratios if is_number(x)]
+    if ratios:
+        out.append(f"The 3D FE soil cannot converge this case on one machine: it is band-limited to "
+                   f"{comparison.get('fe_band_limit_hz')} Hz, and its PPV is {min(ratios):.2f}–{max(ratios):.2f} times "
+                   f"the converged halfspace's on the same case (run.json, band_limit.fe_against_converged_halfspace).")
     return out
 
 

@@ -128,9 +128,70 @@ def provenance_section(data: RunFolder) -> Section:
     body = table(["item", "value"], rows, "Run provenance (run.json)")
     if stages:
         body += table(["stage", "folder", "status", "wall time [s]", "message"], stages, "Stages of the run")
+    body += soil_band_tables(run)
     if data.missing:
         body += note("This folder lacks " + "; ".join(data.missing) + ".")
     return Section("run", "Run", body)
+
+
+def soil_band_tables(run: dict) -> str:
+    """The soil method's band: the band used and how it converged (halfspace), or the FE's band and
+    its PPV against the converged halfspace on the same case (run.json, band_limit)."""
+    band = run.get("band_limit") or {}
+    if not band or "band_limit_hz" not in band:
+        return ""
+    base = "/band_limit"
+    rows = [[text_cell("band limit of the soil method [Hz]"),
+             number_cell(band.get("band_limit_hz"), RUN, base + "/band_limit_hz", spec=".4g")]]
+    out = ""
+    convergence = band.get("convergence") or {}
+    if convergence.get("automatic"):
+        sequence = ", ".join(format_number(f, ".4g") for f in convergence.get("sequence_hz", []))
+        rule = convergence.get("rule", {})
+        rows += [[text_cell("chosen"), text_cell(
+                     "automatically (halfspace.fmax_hz = \"auto\"): " +
+                     ("converged" if convergence.get("converged") else
+                      "NOT converged below the ceiling of " + format_number(convergence.get("ceiling_hz"), ".4g") +
+                      " Hz: " + ", ".join(convergence.get("unconverged_receivers", [])) + " still changed"))],
+                 [text_cell("rule"), text_cell(
+                     f"a further {rule.get('raise_factor', 1.5)}x raise changes every receiver's PPV by less than "
+                     f"{100 * rule.get('ppv_tolerance', 0.01):g} % and every one-third-octave level "
+                     f"({'-'.join(rule.get('bands_hz', []))} Hz) by less than {rule.get('level_tolerance_db', 0.2):g} dB")],
+                 [text_cell("band limits tried [Hz]"), text_cell(sequence)]]
+        last_two = convergence.get("last_two_ppv_m_per_s", {})
+        limits = convergence.get("sequence_hz", [])
+        if len(limits) >= 2 and last_two:
+            head = [f"PPV at {format_number(limits[-2], '.4g')} Hz [mm/s]",
+                    f"PPV at {format_number(limits[-1], '.4g')} Hz [mm/s]", "change [%]"]
+            ppv_rows = [[text_cell(name),
+                         number_cell(pair[0], RUN, f"{base}/convergence/last_two_ppv_m_per_s/{name}/0", 1e3),
+                         number_cell(pair[1], RUN, f"{base}/convergence/last_two_ppv_m_per_s/{name}/1", 1e3),
+                         number_cell(100.0 * (pair[1] / pair[0] - 1.0) if is_number(pair[0]) and pair[0] else None,
+                                     spec=".2f")]
+                        for name, pair in last_two.items()]
+            out = table(["receiver"] + head, ppv_rows, "The last two band limits of the convergence sequence")
+    elif "convergence" in band:
+        rows.append([text_cell("chosen"), text_cell("by the case (halfspace.fmax_hz); not checked for convergence")])
+    body = table(["item", "value"], rows, "The soil method's band (run.json, band_limit)") + out
+    comparison = band.get("fe_against_converged_halfspace") or {}
+    if comparison:
+        hs = comparison.get("halfspace") or {}
+        fe_rows = [[text_cell(name),
+                    number_cell(r.get("fe_ppv_m_per_s"), RUN,
+                                f"{base}/fe_against_converged_halfspace/receivers/{name}/fe_ppv_m_per_s", 1e3),
+                    number_cell(r.get("halfspace_ppv_m_per_s"), RUN,
+                                f"{base}/fe_against_converged_halfspace/receivers/{name}/halfspace_ppv_m_per_s", 1e3),
+                    number_cell(r.get("fe_to_halfspace_ppv_ratio"), RUN,
+                                f"{base}/fe_against_converged_halfspace/receivers/{name}/fe_to_halfspace_ppv_ratio",
+                                spec=".3f")]
+                   for name, r in (comparison.get("receivers") or {}).items()]
+        body += note(f"The 3D FE soil is band-limited to {format_number(comparison.get('fe_band_limit_hz'), '.4g')} Hz "
+                     f"(soil_fe.fmax_hz = {format_number(comparison.get('fe_fmax_hz'), '.4g')} Hz); the halfspace on the "
+                     f"same case {'converges' if hs.get('converged') else 'does not converge'} at "
+                     f"{format_number(hs.get('band_limit_hz'), '.4g')} Hz ({comparison.get('folder', '')}).")
+        body += table(["receiver", "FE PPV [mm/s]", "converged halfspace PPV [mm/s]", "FE / halfspace"], fe_rows,
+                      "The FE's PPV against the converged halfspace on the same case")
+    return body
 
 
 # --- Summary -----------------------------------------------------------------------------------

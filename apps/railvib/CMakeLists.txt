@@ -19,6 +19,6 @@ target_compile_definitions(railvib PRIVATE RAILVIB_VERSION="${PROJECT_VERSION}")
 # `railvib report` runs the report generator of the source tree (RAILVIB_REPORT_SCRIPT overrides it).
 target_compile_definitions(railvib PRIVATE
   RAILVIB_REPORT_SCRIPT_DEFAULT="${PROJECT_SOURCE_DIR}/reports/railvib_report.py")
-target_link_libraries(railvib PRIVATE railvib::vehicle_track railvib::halfspace railvib::soil railvib::validation railvib::metrics railvib::identification railvib::common nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX
+target_link_libraries(railvib PRIVATE railvib::vehicle_track railvib::halfspace railvib::soil railvib::validation railvib::pipeline railvib::metrics railvib::identification railvib::common nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX
                       spdlog::spdlog)
 railvib_set_warnings(railvib)

@@ -2,6 +2,8 @@
 // diagnostics).
 #include "railvib/identification/soil_fit.hpp"
 
+#include "gradient_probe.hpp"
+
 #include <ceres/ceres.h>
 #include <ceres/gradient_checker.h>
 #include <fmt/format.h>
@@ -1186,23 +1188,20 @@ SoilJacobianCheck check_soil_jacobian(const std::vector<SoilLayer>& profile, con
   const PpvResiduals residuals(profile, load, observations, ppv_m_per_s, options);
   std::vector<double> x;
   for (SoilParameter p : options.parameters) x.push_back(std::log(parameter_value(profile, p)));
-  ceres::NumericDiffOptions numeric;
   // Ridders' extrapolation from steps of 0.1 % of |x| (x = ln p: 0.02 for a modulus, 1e-3 for
   // a thickness of 2.5 m) down by halves: the PPV is rugged on the scale of a few per cent, so
   // Ceres' default 1 % of |x| (20 % of a modulus) would probe it too coarsely; 5 extrapolations
   // keep the cost at about 2 × 5 evaluations per parameter.
-  numeric.ridders_relative_initial_step_size = 1e-3;
-  numeric.max_num_ridders_extrapolations = 5;
-  const ceres::GradientChecker checker(
-      &residuals, static_cast<const std::vector<const ceres::Manifold*>*>(nullptr), numeric);
-  ceres::GradientChecker::ProbeResults probe;
-  const double* blocks[] = {x.data()};
+  const detail::GradientProbe probe = detail::probe_gradient(residuals, x, 1e-3, 5, relative_precision);
   SoilJacobianCheck out;
-  out.passed = checker.Probe(blocks, relative_precision, &probe);
-  out.jacobian = probe.jacobians.at(0);
-  out.numeric_jacobian = probe.numeric_jacobians.at(0);
-  out.max_relative_error = probe.maximum_relative_error;
-  if (!out.passed) out.error_log = probe.error_log;
+  out.passed = probe.passed;
+  out.jacobian = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+      probe.jacobian.data(), probe.rows, probe.cols);
+  out.numeric_jacobian =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          probe.numeric_jacobian.data(), probe.rows, probe.cols);
+  out.max_relative_error = probe.max_relative_error;
+  out.error_log = probe.error_log;
   return out;
 }
 

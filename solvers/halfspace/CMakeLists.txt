@@ -1,5 +1,6 @@
 railvib_add_library(halfspace
   SOURCES
+    src/bessel_sums.cpp
     src/gauss_legendre.cpp
     src/lamb_closed_form.cpp
     src/lamb_pulse.cpp

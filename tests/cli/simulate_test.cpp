@@ -45,18 +45,51 @@ TEST(Simulate, TheEmbeddedCaseRunsTheWholeChainIntoOneFolder) {
               1e-4);  // 30 km/h, as the case writes it (8.3333 m/s)
   EXPECT_EQ(run_json["resolved_case"]["soil"]["receivers"].size(), 4u);
   EXPECT_THAT(run_json["case_text"].get<std::string>(), HasSubstr("[[soil.layers]]"));
-  // The shipped case's soil response is cut by its 100 Hz band limit (25-41 % of the energy in the
-  // 80-100 Hz roll-off; at 300 Hz 1.2 %): flagged in run.json and warned about.
+  // The shipped case chooses its band (halfspace.fmax_hz = "auto"): from 443.5 Hz (the 315 Hz
+  // band's upper edge / 0.8) up by 1.5 until a raise moves no PPV by 1 % or more; run.json states
+  // the band, the sequence and each receiver's last two PPVs, and the roll-off holds little.
   const auto& band = run_json["band_limit"];
-  EXPECT_DOUBLE_EQ(band["band_limit_hz"].get<double>(), 100.0);
-  EXPECT_TRUE(band["band_limited"].get<bool>());
-  EXPECT_GT(band["rolloff_energy_share"]["R2"]["share"].get<double>(), 0.15);
-  EXPECT_THAT(r.out + r.err, HasSubstr("band-limited"));
+  const auto& convergence = band["convergence"];
+  EXPECT_TRUE(convergence["automatic"].get<bool>());
+  EXPECT_TRUE(convergence["converged"].get<bool>());
+  EXPECT_GE(band["band_limit_hz"].get<double>(), 443.0);
+  EXPECT_DOUBLE_EQ(band["band_limit_hz"].get<double>(), convergence["band_limit_hz"].get<double>());
+  const auto& limits = convergence["sequence_hz"];
+  ASSERT_GE(limits.size(), 2u);
+  EXPECT_DOUBLE_EQ(limits[limits.size() - 2].get<double>(), band["band_limit_hz"].get<double>());
+  EXPECT_NEAR(limits.back().get<double>() / limits[limits.size() - 2].get<double>(), 1.5, 1e-12);
+  for (const char* name : {"R2", "R4", "R8", "R12"}) {
+    const auto& pair = convergence["last_two_ppv_m_per_s"][name];
+    EXPECT_LT(std::abs(pair[1].get<double>() / pair[0].get<double>() - 1.0), 0.01) << name;
+  }
+  EXPECT_FALSE(band["band_limited"].get<bool>());
+  EXPECT_TRUE(fs::exists(dir / "run" / "soil" / "convergence.json"));
   // The ground velocity at every receiver of the case, z up.
   const CsvTable v =
       read_csv(dir / "run" / "soil" / "receivers.csv",
                {"time_s", "R2_vz_m_per_s", "R4_vz_m_per_s", "R8_vz_m_per_s", "R12_vz_m_per_s"});
   EXPECT_GT(v.row_count(), 1000u);
+}
+
+TEST(Simulate, AFixedBandIsCheckedForItsRollOffAndWarnedAbout) {
+  // halfspace.fmax_hz = 100 Hz cuts the shipped case's response (25-41 % of the energy in the
+  // 80-100 Hz roll-off; converged runs hold < 0.2 %): flagged in run.json and warned about.
+  const fs::path dir = test::temporary_folder("cli_simulate_fixed_band");
+  std::string text = shipped_case();
+  const std::string automatic = "fmax_hz = \"auto\"";
+  ASSERT_NE(text.find(automatic), std::string::npos);
+  text.replace(text.find(automatic), automatic.size(), "fmax_hz = 100.0");
+  write_text(dir / "case.toml", text);
+  const RunResult r = run("simulate " + quoted(dir / "case.toml") + " --out " + quoted(dir / "run"), dir);
+  ASSERT_EQ(r.exit_code, kSuccess) << r.err;
+  const nlohmann::json run_json = read_json(dir / "run" / "run.json");
+  const auto& band = run_json["band_limit"];
+  EXPECT_DOUBLE_EQ(band["band_limit_hz"].get<double>(), 100.0);
+  EXPECT_FALSE(band["convergence"]["automatic"].get<bool>());
+  EXPECT_TRUE(band["band_limited"].get<bool>());
+  EXPECT_GT(band["rolloff_energy_share"]["R2"]["share"].get<double>(), 0.15);
+  EXPECT_THAT(r.out + r.err, HasSubstr("band-limited"));
+  EXPECT_FALSE(fs::exists(dir / "run" / "soil" / "convergence.json"));
 }
 
 TEST(Simulate, ABadCaseFailsBeforeTheFirstStageAndAFailingStageKeepsTheEarlierOnes) {

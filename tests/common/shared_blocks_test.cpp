@@ -271,6 +271,39 @@ TEST(HalfspaceBlock, FmaxNotAboveFminIsAnError) {
   }
 }
 
+TEST(HalfspaceBlock, FmaxAutoChoosesTheBandUpToItsCeiling) {
+  const SharedBlocks a = read_shared(replaced(kHalfspace, "fmax_hz = 100.0", "fmax_hz = \"auto\""));
+  EXPECT_THAT(a.errors, IsEmpty()) << a.message();
+  ASSERT_TRUE(a.halfspace.has_value());
+  EXPECT_TRUE(a.halfspace->fmax_auto);
+  EXPECT_DOUBLE_EQ(a.halfspace->fmax_ceiling_hz, 2500.0);
+  const SharedBlocks c =
+      read_shared(replaced(kHalfspace, "fmax_hz = 100.0", "fmax_hz = \"auto\"\nfmax_ceiling_hz = 4000"));
+  EXPECT_THAT(c.errors, IsEmpty()) << c.message();
+  EXPECT_DOUBLE_EQ(c.halfspace->fmax_ceiling_hz, 4000.0);
+  // A number keeps its meaning and rules; the ceiling is then an error (it would not be used).
+  const SharedBlocks n = read_shared(std::string(kHalfspace) + "fmax_ceiling_hz = 4000\n");
+  ASSERT_EQ(n.errors.size(), 1u) << n.message();
+  EXPECT_THAT(n.errors[0], AllOf(HasSubstr("'halfspace.fmax_ceiling_hz'"), HasSubstr("fmax_hz is a number")));
+  EXPECT_FALSE(n.halfspace->fmax_auto);
+}
+
+TEST(HalfspaceBlock, FmaxOtherThanAutoOrANumberIsAnError) {
+  for (const char* fmax : {"fmax_hz = \"automatic\"", "fmax_hz = true", "fmax_hz = \"\""}) {
+    const SharedBlocks b = read_shared(replaced(kHalfspace, "fmax_hz = 100.0", fmax));
+    ASSERT_EQ(b.errors.size(), 1u) << fmax << ": " << b.message();
+    EXPECT_THAT(b.errors[0],
+                AllOf(HasSubstr("case.toml:3: 'halfspace.fmax_hz' = "), HasSubstr("\"auto\" or a number")))
+        << fmax;
+  }
+  // Control: the accepted spelling gives no error.
+  EXPECT_THAT(read_shared(replaced(kHalfspace, "fmax_hz = 100.0", "fmax_hz = \"auto\"")).errors, IsEmpty());
+  const SharedBlocks ceiling =
+      read_shared(replaced(kHalfspace, "fmax_hz = 100.0", "fmax_hz = \"auto\"\nfmax_ceiling_hz = 0.25"));
+  ASSERT_EQ(ceiling.errors.size(), 1u) << ceiling.message();
+  EXPECT_THAT(ceiling.errors[0], HasSubstr("'halfspace.fmax_ceiling_hz' = 0.25: must be > fmin_hz = 0.5"));
+}
+
 TEST(HalfspaceBlock, RejectedGridValuesGiveOneErrorEach) {
   // A rejected value must not trigger a second, derived complaint about the grid.
   const SharedBlocks b = read_shared(replaced(kHalfspace, "df_hz = 0.5", "df_hz = 0"));

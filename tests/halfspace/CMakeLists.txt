@@ -1,5 +1,6 @@
 railvib_add_test(halfspace_unit_tests
   SOURCES
+    bessel_sums_test.cpp
     lamb_closed_form_test.cpp
     lamb_pulse_test.cpp
     lamb_time_domain_test.cpp

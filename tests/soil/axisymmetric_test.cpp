@@ -152,7 +152,7 @@ TEST(AxisymmetricInfiniteElement, IsSymmetricPositiveDefiniteAndResistsAVertical
     swap.block<2, 2>(0, 2).setIdentity();
     swap.block<2, 2>(2, 0).setIdentity();
     const Eigen::Matrix4d swapped = condensed_axisymmetric_infinite_element(edge[1], edge[0], kPole, kSoil);
-    EXPECT_LT(relative_difference(swapped, swap * k * swap), 1e-12);
+    EXPECT_LT(relative_difference(swapped, swap * k * swap), 1e-11);  // rounding (1.6e-12 with FMA)
   }
 }
 

@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
@@ -22,6 +23,8 @@
 #include "railvib/halfspace/site_response.hpp"
 #include "railvib/halfspace/surface_response.hpp"
 #include "railvib/metrics/assessment_options.hpp"
+#include "railvib/metrics/third_octave.hpp"
+#include "railvib/pipeline/converged_superposition.hpp"
 #include "railvib/soil/fe_simulation.hpp"
 #include "railvib/validation/domain_size_study.hpp"
 #include "railvib/vehicle_track/case_blocks.hpp"
@@ -305,92 +308,35 @@ void check_soil_method_inputs(const WholeCase& c, const std::string& method) {
     throw InvalidInput(c.source + ": [[receivers]] is missing: the FE soil needs receivers");
 }
 
-int run_halfspace(const HalfspaceArgs& args) {
-  CaseDocument document = load_case(args.case_file);
-  CaseTable root = document.root();
-  const auto layers = read_soil_layers(root);
-  const auto receivers = read_receivers(root);
-  const auto block = read_halfspace_block(root);
-  for (const char* b : kTrackBlocks) root.skip(b);
-  root.skip("soil_fe");
-  root.skip("domain_size");
-  root.skip("calibration");
-  root.skip("assessment");
-  root.reject_unknown_keys();
-  document.throw_if_errors();
-  const std::string source = document.source_name();
-  check_halfspace_inputs(layers, receivers, block, source);
-  if (args.time && !block->force_history) {
-    throw InvalidInput(source + ": halfspace.force_history is not given: --time needs a force history CSV");
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(args.out_dir, ec);
-  if (ec)
-    throw InvalidInput(
-        fmt::format("--out = \"{}\": cannot create the folder: {}", args.out_dir, ec.message()));
+namespace {
 
-  const halfspace::SurfaceLoad load = halfspace::surface_load(*block);
-  if (load.shape == halfspace::SurfaceLoad::Shape::point) {
-    for (const Receiver& r : receivers) {
-      if (r.x_m == 0.0 && r.y_m == 0.0) {
-        throw InvalidInput(
-            fmt::format("{}: receiver '{}' is at the point load (x_m = y_m = 0): the response of "
-                        "halfspace.load = \"point\" is singular there; use load = \"circle\" or "
-                        "move the receiver",
-                        source, r.name));
-      }
-    }
+/// The frequencies of frf.csv: fmin_hz to `fmax_hz` every df_hz, without 0 Hz (a point load's
+/// static response is singular).
+std::vector<double> frequency_grid(const HalfspaceBlock& block, double fmax_hz) {
+  std::vector<double> frequencies;
+  const auto count = static_cast<std::size_t>(std::floor((fmax_hz - block.fmin_hz) / block.df_hz + 1e-9)) + 1;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double f = block.fmin_hz + static_cast<double>(i) * block.df_hz;
+    if (f > 0.0) frequencies.push_back(f);
   }
+  return frequencies;
+}
 
-  // The load histories are read and checked before any long computation.
-  std::optional<halfspace::VerticalLoads> time_loads;
-  double time_origin_s = 0.0;
-  if (args.time) {
-    const std::filesystem::path case_dir = args.case_file.empty()
-                                               ? std::filesystem::current_path()
-                                               : std::filesystem::path(args.case_file).parent_path();
-    const CsvTable history = read_csv(case_dir / *block->force_history, {"time_s", "force_n"});
-    halfspace::VerticalLoads loads;
-    loads.start = halfspace::VerticalLoads::Start::from_rest;
-    loads.dt_s = uniform_step(history, "time_s");
-    loads.centres_m = {Eigen::Vector2d::Zero()};
-    loads.forces_n = {history.column("force_n")};
-    loads.footprint = load;
-    time_origin_s = history.column("time_s").front();
-    time_loads = loads;
-  }
-  if (!args.loads_dir.empty()) {
-    const TrackLoads track = read_track_loads(args.loads_dir);
-    halfspace::VerticalLoads loads;
-    loads.start = halfspace::VerticalLoads::Start::preloaded;
-    loads.dt_s = track.dt_s;
-    for (double x : track.sleeper_x_m) loads.centres_m.emplace_back(x, 0.0);
-    loads.forces_n = track.forces_n;
-    loads.footprint.shape = halfspace::SurfaceLoad::Shape::rectangle;
-    loads.footprint.length_m = block->sleeper_length_m;
-    loads.footprint.width_m = block->sleeper_width_m;
-    loads.footprint.angle_rad = 0.5 * std::numbers::pi;  // the sleeper's length lies across the track (y)
-    time_origin_s = track.time_origin_s;
-    time_loads = loads;
-  }
-
-  // Frequency response at the receivers (the load centred at the origin).
+/// frf.csv (and frf_matrix.csv) of the [halfspace] load at the origin.
+void add_frequency_response(StagedOutput& out, const std::vector<SoilLayer>& layers,
+                            const std::vector<Receiver>& receivers, const HalfspaceBlock& block,
+                            double fmax_hz, bool components,
+                            const halfspace::WavenumberIntegrationOptions& integration) {
+  const halfspace::SurfaceLoad load = halfspace::surface_load(block);
   std::vector<Eigen::Vector2d> offsets;
   for (const Receiver& r : receivers) offsets.emplace_back(r.x_m, r.y_m);
+  const std::vector<double> frequencies = frequency_grid(block, fmax_hz);
   std::vector<halfspace::ComplexFrequency> omegas;
-  std::vector<double> frequencies;
-  const auto count =
-      static_cast<std::size_t>(std::floor((block->fmax_hz - block->fmin_hz) / block->df_hz + 1e-9)) + 1;
-  for (std::size_t i = 0; i < count; ++i) {
-    const double f = block->fmin_hz + static_cast<double>(i) * block->df_hz;
-    if (f <= 0.0) continue;  // the static response of a point load is singular; start above 0 Hz
-    frequencies.push_back(f);
-    omegas.emplace_back(2.0 * std::numbers::pi * f, 0.0);
-  }
+  for (double f : frequencies) omegas.emplace_back(2.0 * std::numbers::pi * f, 0.0);
   const auto start = std::chrono::steady_clock::now();
-  const auto sweep = halfspace::frequency_sweep(layers, omegas, load, offsets, {true, true, args.components});
-  StagedOutput out(args.out_dir);
-  out.add("frf.csv", [&](std::ostream& o) {
+  const auto sweep =
+      halfspace::frequency_sweep(layers, omegas, load, offsets, {true, true, components}, integration);
+  out.add("frf.csv", [&, sweep](std::ostream& o) {
     o << "frequency_hz,receiver,r_m,uz_re_m_per_n,uz_im_m_per_n,ur_re_m_per_n,ur_im_m_per_n\n";
     for (std::size_t k = 0; k < frequencies.size(); ++k) {
       for (std::size_t j = 0; j < receivers.size(); ++j) {
@@ -404,10 +350,10 @@ int run_halfspace(const HalfspaceArgs& args) {
       }
     }
   });
-  if (args.components) {
+  if (components) {
     // The full 3×3 flexibility in the case's axes (x along, y across, z up): loads and
     // displacements along x, y, z; the soil's z-down entries change sign where one index is z.
-    out.add("frf_matrix.csv", [&](std::ostream& o) {
+    out.add("frf_matrix.csv", [&, sweep](std::ostream& o) {
       o << "frequency_hz,receiver,r_m";
       const char* axis = "xyz";
       for (int load_axis = 0; load_axis < 3; ++load_axis) {
@@ -431,23 +377,186 @@ int run_halfspace(const HalfspaceArgs& args) {
       }
     });
   }
-  spdlog::info("frequency response: {} frequencies x {} receivers in {:.2f} s", frequencies.size(),
-               receivers.size(),
+  spdlog::info("frequency response: {} frequencies up to {:.4g} Hz x {} receivers in {:.2f} s",
+               frequencies.size(), fmax_hz, receivers.size(),
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
 
-  if (time_loads) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto v = halfspace::receiver_velocities(layers, *time_loads, receivers, block->fmax_hz);
-    warn_if_band_limited(v, block->fmax_hz);
-    out.add("receivers.csv", [&](std::ostream& o) { write_receivers_csv(o, receivers, v, time_origin_s); });
-    spdlog::info("{}: {} load histories, {} receivers, {} frequencies up to {} Hz in {:.2f} s",
-                 args.time ? "time response" : "tram superposition", time_loads->forces_n.size(),
-                 receivers.size(), v.frequencies, block->fmax_hz,
+/// The load histories of `--time` (the case's force history, from rest) or `--loads` (the sleeper
+/// forces of a `railvib track` run, preloaded), read and checked before any long computation.
+std::optional<halfspace::VerticalLoads> read_load_histories(const HalfspaceArgs& args,
+                                                            const HalfspaceBlock& block,
+                                                            double& time_origin_s) {
+  if (args.time) {
+    const std::filesystem::path case_dir = args.case_file.empty()
+                                               ? std::filesystem::current_path()
+                                               : std::filesystem::path(args.case_file).parent_path();
+    const CsvTable history = read_csv(case_dir / *block.force_history, {"time_s", "force_n"});
+    halfspace::VerticalLoads loads;
+    loads.start = halfspace::VerticalLoads::Start::from_rest;
+    loads.dt_s = uniform_step(history, "time_s");
+    loads.centres_m = {Eigen::Vector2d::Zero()};
+    loads.forces_n = {history.column("force_n")};
+    loads.footprint = halfspace::surface_load(block);
+    time_origin_s = history.column("time_s").front();
+    return loads;
+  }
+  if (args.loads_dir.empty()) return std::nullopt;
+  const TrackLoads track = read_track_loads(args.loads_dir);
+  halfspace::VerticalLoads loads;
+  loads.start = halfspace::VerticalLoads::Start::preloaded;
+  loads.dt_s = track.dt_s;
+  for (double x : track.sleeper_x_m) loads.centres_m.emplace_back(x, 0.0);
+  loads.forces_n = track.forces_n;
+  loads.footprint.shape = halfspace::SurfaceLoad::Shape::rectangle;
+  loads.footprint.length_m = block.sleeper_length_m;
+  loads.footprint.width_m = block.sleeper_width_m;
+  loads.footprint.angle_rad = 0.5 * std::numbers::pi;  // the sleeper's length lies across the track (y)
+  time_origin_s = track.time_origin_s;
+  return loads;
+}
+
+/// convergence.json: the band limits tried, each receiver's PPV at each, the changes, the verdict.
+nlohmann::json convergence_json(const pipeline::ConvergedSuperposition& c,
+                                const std::vector<Receiver>& receivers,
+                                const pipeline::BandConvergenceOptions& o) {
+  nlohmann::json sequence = nlohmann::json::array();
+  for (const auto& step : c.sequence) {
+    nlohmann::json ppv = nlohmann::json::object();
+    for (std::size_t j = 0; j < receivers.size(); ++j) ppv[receivers[j].name] = step.ppv_m_per_s[j];
+    sequence.push_back({{"band_limit_hz", step.band_limit_hz},
+                        {"ppv_m_per_s", ppv},
+                        {"largest_ppv_change", step.largest_ppv_change},
+                        {"largest_ppv_change_receiver", step.largest_ppv_change_receiver},
+                        {"largest_level_change_db", step.largest_level_change_db},
+                        {"largest_level_change_at", step.largest_level_change_at},
+                        {"wall_time_s", step.wall_time_s}});
+  }
+  return {{"band_limit_hz", c.band_limit_hz},
+          {"converged", c.converged},
+          {"unconverged_receivers", c.unconverged_receivers},
+          {"ceiling_hz", c.ceiling_hz},
+          {"rule",
+           {{"ppv_tolerance", o.ppv_tolerance},
+            {"level_tolerance_db", o.level_tolerance_db},
+            {"raise_factor", o.raise_factor},
+            {"bands_hz",
+             {metrics::third_octave_band(o.first_band_number).nominal_label,
+              metrics::third_octave_band(o.last_band_number).nominal_label}},
+            {"band_method", metrics::to_string(o.band_method)},
+            {"judged_energy_share", o.judged_energy_share}}},
+          {"sequence", sequence}};
+}
+
+/// The convergence rules for a case: its [halfspace] ceiling and its assessment's bands.
+pipeline::BandConvergenceOptions band_convergence_options(const HalfspaceBlock& block,
+                                                          const metrics::AssessmentOptions& assessment) {
+  pipeline::BandConvergenceOptions o;
+  o.ceiling_hz = block.fmax_ceiling_hz;
+  o.first_band_number = assessment.first_band_number();
+  o.last_band_number = assessment.last_band_number();
+  o.band_method = assessment.band_method;
+  return o;
+}
+
+/// A warning naming the receivers when the band did not converge below the ceiling.
+void warn_if_unconverged(const pipeline::ConvergedSuperposition& c) {
+  if (c.converged) return;
+  const pipeline::BandStep* last = c.sequence.empty() ? nullptr : &c.sequence.back();
+  spdlog::warn(
+      "the halfspace band did not converge below halfspace.fmax_ceiling_hz = {:.0f} Hz: {} still changed "
+      "(last raise: PPV by {:.2f} %, levels by {:.2f} dB); the results are those at {:.0f} Hz: raise "
+      "fmax_ceiling_hz (up to the loads' Nyquist frequency) to converge them",
+      c.ceiling_hz, fmt::join(c.unconverged_receivers, ", "), last ? 100.0 * last->largest_ppv_change : 0.0,
+      last ? last->largest_level_change_db : 0.0, c.band_limit_hz);
+}
+
+}  // namespace
+
+int run_halfspace(const HalfspaceArgs& args) {
+  // 1. The case: soil, receivers, [halfspace]; the assessment's bands when the band is automatic.
+  CaseDocument document = load_case(args.case_file);
+  CaseTable root = document.root();
+  const auto layers = read_soil_layers(root);
+  const auto receivers = read_receivers(root);
+  auto block = read_halfspace_block(root);
+  const metrics::AssessmentOptions assessment = metrics::read_assessment_block(root);
+  if (block && args.automatic_band) block->fmax_auto = true;
+  for (const char* b : kTrackBlocks) root.skip(b);
+  root.skip("soil_fe");
+  root.skip("domain_size");
+  root.skip("calibration");
+  root.reject_unknown_keys();
+  document.throw_if_errors();
+  const std::string source = document.source_name();
+  check_halfspace_inputs(layers, receivers, block, source);
+  if (args.time && !block->force_history) {
+    throw InvalidInput(source + ": halfspace.force_history is not given: --time needs a force history CSV");
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(args.out_dir, ec);
+  if (ec)
+    throw InvalidInput(
+        fmt::format("--out = \"{}\": cannot create the folder: {}", args.out_dir, ec.message()));
+  if (halfspace::surface_load(*block).shape == halfspace::SurfaceLoad::Shape::point) {
+    for (const Receiver& r : receivers) {
+      if (r.x_m == 0.0 && r.y_m == 0.0) {
+        throw InvalidInput(
+            fmt::format("{}: receiver '{}' is at the point load (x_m = y_m = 0): the response of "
+                        "halfspace.load = \"point\" is singular there; use load = \"circle\" or "
+                        "move the receiver",
+                        source, r.name));
+      }
+    }
+  }
+
+  // 2. The load histories, and their superposition at the band limit (fixed or converged).
+  double time_origin_s = 0.0;
+  const std::optional<halfspace::VerticalLoads> loads = read_load_histories(args, *block, time_origin_s);
+  const pipeline::BandConvergenceOptions convergence_rules = band_convergence_options(*block, assessment);
+  // k_max = 4 ω/c_S moves the tram case's velocities by 2e-5 of their peak against 8 ω/c_S at
+  // half its cost (docs/theory.md, "The band limit").
+  const halfspace::WavenumberIntegrationOptions integration{.kmax_factor = 4.0};
+  std::optional<halfspace::ReceiverVelocities> velocities;
+  std::optional<pipeline::ConvergedSuperposition> converged;
+  double band_limit_hz = block->fmax_hz;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (loads && block->fmax_auto) {
+    converged = pipeline::converged_superposition(layers, *loads, receivers, convergence_rules, integration);
+    warn_if_unconverged(*converged);
+    band_limit_hz = converged->band_limit_hz;
+    velocities = converged->velocities;
+  } else if (loads) {
+    velocities = halfspace::receiver_velocities(layers, *loads, receivers, block->fmax_hz, integration);
+    warn_if_band_limited(*velocities, block->fmax_hz);
+  } else if (block->fmax_auto) {
+    // No superposition to converge: the frequency response covers the assessment's bands.
+    band_limit_hz = metrics::third_octave_band(convergence_rules.last_band_number).upper_hz;
+  }
+  if (velocities) {
+    spdlog::info("{}: {} load histories, {} receivers, {} frequencies up to {:.4g} Hz{} in {:.2f} s",
+                 args.time ? "time response" : "tram superposition", loads->forces_n.size(), receivers.size(),
+                 velocities->frequencies, band_limit_hz,
+                 converged ? (converged->converged ? " (converged)" : " (NOT converged)") : "",
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
+
+  // 3. The outputs, written together: frf.csv over the same band, receivers.csv, convergence.json.
+  StagedOutput out(args.out_dir);
+  add_frequency_response(out, layers, receivers, *block, band_limit_hz, args.components,
+                         block->fmax_auto ? integration : halfspace::WavenumberIntegrationOptions{});
+  if (velocities) {
+    out.add("receivers.csv",
+            [&](std::ostream& o) { write_receivers_csv(o, receivers, *velocities, time_origin_s); });
+  }
+  if (converged) {
+    out.add("convergence.json", [&](std::ostream& o) {
+      o << convergence_json(*converged, receivers, convergence_rules).dump(2) << '\n';
+    });
+  }
   out.commit();
-  spdlog::info("wrote frf.csv{}{} in {}", args.components ? ", frf_matrix.csv" : "",
-               (args.time || !args.loads_dir.empty()) ? ", receivers.csv" : "", args.out_dir);
+  spdlog::info("wrote frf.csv{}{}{} in {}", args.components ? ", frf_matrix.csv" : "",
+               velocities ? ", receivers.csv" : "", converged ? ", convergence.json" : "", args.out_dir);
   return 0;
 }
 

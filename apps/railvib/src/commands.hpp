@@ -39,9 +39,10 @@ struct ReceptanceArgs {
 struct HalfspaceArgs {
   std::string case_file;
   std::string out_dir;
-  bool time = false;        ///< also receivers.csv for the case's force history
-  std::string loads_dir;    ///< a `railvib track` output folder: the tram superposition
-  bool components = false;  ///< also frf_matrix.csv: all three load directions and components
+  bool time = false;            ///< also receivers.csv for the case's force history
+  std::string loads_dir;        ///< a `railvib track` output folder: the tram superposition
+  bool components = false;      ///< also frf_matrix.csv: all three load directions and components
+  bool automatic_band = false;  ///< as if halfspace.fmax_hz = "auto" (the FE run's converged reference)
 };
 
 struct SoilArgs {

@@ -232,6 +232,33 @@ std::optional<double> CaseTable::optional_number(std::string_view key, const Bou
   return value;
 }
 
+std::optional<double> CaseTable::required_number_or_word(std::string_view key, std::string_view word,
+                                                         const Bounds& bounds) {
+  if (!has(key)) {
+    mark_read(key);
+    document_->add_error(fmt::format("{}:{}: missing required key '{}' (\"{}\" or a number that {})",
+                                     document_->source_name(), line_, key_path(key), word,
+                                     bounds.describe()));
+    return std::nullopt;
+  }
+  const auto* n = static_cast<const toml::node*>(node(key));
+  if (const auto s = n->as_string()) {
+    mark_read(key);
+    if (s->get() != word) {
+      error(key, fmt::format("= {}: must be \"{}\" or a number that {}", describe_value(*n), word,
+                             bounds.describe()));
+    }
+    return std::nullopt;
+  }
+  if (!n->as_floating_point() && !n->as_integer()) {
+    mark_read(key);
+    error(key,
+          fmt::format("= {}: must be \"{}\" or a number, not {}", describe_value(*n), word, type_name(*n)));
+    return std::nullopt;
+  }
+  return optional_number(key, bounds);
+}
+
 std::int64_t CaseTable::required_integer(std::string_view key, std::int64_t min, std::int64_t max) {
   if (!has(key)) {
     mark_read(key);

@@ -79,11 +79,17 @@ std::optional<HalfspaceBlock> read_halfspace_block(CaseTable& root) {
   if (!t) return std::nullopt;
   HalfspaceBlock h;
   h.fmin_hz = t->required_number("fmin_hz", Bounds::non_negative());
-  h.fmax_hz = t->required_number("fmax_hz", Bounds::positive());
+  const auto fmax = t->required_number_or_word("fmax_hz", "auto", Bounds::positive());
+  h.fmax_auto = !fmax.has_value();
+  h.fmax_hz = fmax.value_or(0.0);
+  h.fmax_ceiling_hz = t->number("fmax_ceiling_hz", h.fmax_ceiling_hz, Bounds::positive());
+  if (!h.fmax_auto) t->reject_unused("fmax_ceiling_hz", "fmax_hz is a number");
   h.df_hz = t->required_number("df_hz", Bounds::positive());
   // Cross-checked only with valid values: a rejected fmax_hz or df_hz is replaced by 0.
   const bool fmax_valid = h.fmax_hz > 0.0;
-  if (fmax_valid && h.fmax_hz <= h.fmin_hz) {
+  if (h.fmax_auto && h.fmax_ceiling_hz <= h.fmin_hz) {
+    t->error("fmax_ceiling_hz", fmt::format("= {}: must be > fmin_hz = {}", h.fmax_ceiling_hz, h.fmin_hz));
+  } else if (fmax_valid && h.fmax_hz <= h.fmin_hz) {
     t->error("fmax_hz", fmt::format("= {}: must be > fmin_hz = {}", h.fmax_hz, h.fmin_hz));
   } else if (fmax_valid && h.df_hz > 0.0 && (h.fmax_hz - h.fmin_hz) / h.df_hz > 1e6) {
     t->error("df_hz", fmt::format("= {}: gives more than 10^6 frequencies", h.df_hz));

@@ -17,12 +17,15 @@ namespace {
 using Complex = std::complex<double>;
 }  // namespace
 
-ReceiverVelocities receiver_velocities(const std::vector<SoilLayer>& profile, const VerticalLoads& loads,
-                                       const std::vector<Receiver>& receivers, double band_limit_hz,
-                                       const WavenumberIntegrationOptions& options) {
+SuperpositionSpectra::SuperpositionSpectra(const std::vector<SoilLayer>& profile, const VerticalLoads& loads,
+                                           const std::vector<Receiver>& receivers, double ceiling_hz,
+                                           const WavenumberIntegrationOptions& options)
+    : profile_(profile), start_(loads.start), dt_s_(loads.dt_s), ceiling_hz_(ceiling_hz), options_(options) {
   RAILVIB_VERIFY(!loads.forces_n.empty() && loads.forces_n.size() == loads.centres_m.size(),
                  "one force history per load centre");
-  const std::size_t samples = loads.forces_n.front().size();
+  samples_ = loads.forces_n.front().size();
+  receivers_ = receivers.size();
+  sources_ = loads.centres_m.size();
   for (const Receiver& r : receivers) {
     if (r.z_m != 0.0) {
       throw InvalidInput(
@@ -42,74 +45,110 @@ ReceiverVelocities receiver_velocities(const std::vector<SoilLayer>& profile, co
     slowest =
         std::min(slowest, rayleigh_to_shear_speed_ratio(s.poisson_ratio) * s.shear_wave_speed_m_per_s());
   }
-  const double settling_s = 2.0 * reach / slowest + 0.2;
-  // e^{ηT_out} <= 100 keeps the amplified integration error (~1e-8) far below 1e-4 of the
+  settling_s_ = 2.0 * reach / slowest + 0.2;
+  const SynthesisPlan plan = plan_for(ceiling_hz);
+  omega_ = plan.complex_angular_frequency_rad_per_s();
+  for (const auto& f : loads.forces_n) {
+    std::vector<double> relative(f.size());
+    const double reference = start_ == VerticalLoads::Start::preloaded ? f.front() : 0.0;
+    for (std::size_t i = 0; i < f.size(); ++i) relative[i] = f[i] - reference;
+    load_spectra_.push_back(damped_spectrum(plan, relative));
+    relative_forces_n_.push_back(std::move(relative));
+  }
+  std::vector<Eigen::Vector2d> offsets;
+  for (const Receiver& r : receivers) {
+    for (const auto& c : loads.centres_m) offsets.emplace_back(r.x_m - c.x(), r.y_m - c.y());
+  }
+  flexibilities_ = std::make_shared<const SurfaceFlexibilities>(profile, loads.footprint, offsets,
+                                                                RingComponents{true, true, false}, options);
+  spectrum_.resize(receivers_);
+  for (auto& s : spectrum_) s.fill(std::vector<Complex>(omega_.size(), 0.0));
+}
+
+SynthesisPlan SuperpositionSpectra::plan_for(double band_limit_hz) const {
+  // e^{ηT_kept} <= 100 keeps the amplified integration error (~1e-8) far below 1e-4 of the
   // response (lamb_time_domain_test: 2.7 % of the peak at the default 1e4, 0.1 % at 100).
   // The top 20 % of the band is tapered (raised cosine): a load with energy at the band limit
   // then rings far less than with a sharp cut, at the price of that part of the band.
   SynthesisOptions synthesis;
   synthesis.max_amplification = 100.0;
   synthesis.taper_fraction = 0.2;
-  const SynthesisPlan plan = plan_synthesis(loads.dt_s, samples, settling_s, band_limit_hz, synthesis);
+  // Preloaded loads keep only the record: the bound applies there, and the padding need only
+  // hold the settling beyond it (half the bins of bounding the whole settled window).
+  if (start_ == VerticalLoads::Start::preloaded) synthesis.kept_output_samples = samples_;
+  return plan_synthesis(dt_s_, samples_, settling_s_, band_limit_hz, synthesis);
+}
+
+void SuperpositionSpectra::extend_to(double band_limit_hz) {
+  if (!(band_limit_hz <= ceiling_hz_ * (1.0 + 1e-12))) {
+    throw InvalidInput(fmt::format("the band limit {} Hz exceeds the superposition's ceiling of {} Hz",
+                                   band_limit_hz, ceiling_hz_));
+  }
+  const std::size_t bins = plan_for(band_limit_hz).bins();
+  std::exception_ptr failure;
+  const auto first = static_cast<long>(evaluated_bins_), last = static_cast<long>(bins);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long k = first; k < last; ++k) {
+    try {
+      const auto kk = static_cast<std::size_t>(k);
+      const auto flex = flexibilities_->at(omega_[kk]);
+      const Complex i_omega = Complex(0.0, 1.0) * omega_[kk];
+      for (std::size_t j = 0; j < receivers_; ++j) {
+        Eigen::Vector3cd u = Eigen::Vector3cd::Zero();
+        for (std::size_t s = 0; s < sources_; ++s) u += flex[j * sources_ + s].col(2) * load_spectra_[s][kk];
+        spectrum_[j][0][kk] = i_omega * u.x();
+        spectrum_[j][1][kk] = i_omega * u.y();
+        spectrum_[j][2][kk] = -i_omega * u.z();  // z up in the output, down in the soil
+      }
+    } catch (...) {
+#pragma omp critical(railvib_superposition_spectra)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  evaluated_bins_ = std::max(evaluated_bins_, bins);
+  evaluated_hz_ = std::max(evaluated_hz_, band_limit_hz);
+}
+
+ReceiverVelocities SuperpositionSpectra::velocities(double band_limit_hz) const {
+  if (!(band_limit_hz > 0.0) || !(band_limit_hz <= evaluated_hz_ * (1.0 + 1e-12))) {
+    throw InvalidInput(fmt::format("band limit {} Hz: the superposition is evaluated up to {} Hz only",
+                                   band_limit_hz, evaluated_hz_));
+  }
+  const SynthesisPlan plan = plan_for(band_limit_hz);
   const std::size_t output_samples =
-      loads.start == VerticalLoads::Start::preloaded ? samples : plan.output_samples();
-  std::vector<std::vector<Complex>> spectra;
+      start_ == VerticalLoads::Start::preloaded ? samples_ : plan.output_samples();
+  ReceiverVelocities out;
+  out.dt_s = dt_s_;
+  out.decay_rate_per_s = plan.decay_rate_per_s();
+  out.frequencies = plan.bins();
   double energy_total = 0.0, energy_above = 0.0;
-  for (const auto& f : loads.forces_n) {
-    std::vector<double> relative(f.size());
-    const double reference = loads.start == VerticalLoads::Start::preloaded ? f.front() : 0.0;
-    for (std::size_t i = 0; i < f.size(); ++i) relative[i] = f[i] - reference;
-    spectra.push_back(damped_spectrum(plan, relative));
-    const Spectrum plain = real_fourier_transform(relative, loads.dt_s);
+  for (const auto& f : relative_forces_n_) {
+    const Spectrum plain = real_fourier_transform(f, dt_s_);
     for (std::size_t k = 0; k < plain.value.size(); ++k) {
       const double e = std::norm(plain.value[k]);
       energy_total += e;
       if (plain.frequency_hz[k] > band_limit_hz) energy_above += e;
     }
   }
-  std::vector<Eigen::Vector2d> offsets;
-  for (const Receiver& r : receivers) {
-    for (const auto& c : loads.centres_m) offsets.emplace_back(r.x_m - c.x(), r.y_m - c.y());
-  }
-  const auto& omega = plan.complex_angular_frequency_rad_per_s();
-  const std::size_t bins = plan.bins(), sources = loads.centres_m.size();
-  // spectrum[j][c][k]: velocity of receiver j, component c, bin k.
-  std::vector<std::array<std::vector<Complex>, 3>> spectrum(receivers.size());
-  for (auto& s : spectrum) s.fill(std::vector<Complex>(bins, 0.0));
-  std::exception_ptr failure;
-  const auto count = static_cast<long>(bins);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (long k = 0; k < count; ++k) {
-    try {
-      const auto kk = static_cast<std::size_t>(k);
-      const auto flex =
-          surface_flexibilities(profile, omega[kk], loads.footprint, offsets, {true, true, false}, options);
-      for (std::size_t j = 0; j < receivers.size(); ++j) {
-        Eigen::Vector3cd u = Eigen::Vector3cd::Zero();
-        for (std::size_t s = 0; s < sources; ++s) u += flex[j * sources + s].col(2) * spectra[s][kk];
-        const Complex i_omega = Complex(0.0, 1.0) * omega[kk];
-        spectrum[j][0][kk] = i_omega * u.x();
-        spectrum[j][1][kk] = i_omega * u.y();
-        spectrum[j][2][kk] = -i_omega * u.z();  // z up in the output, down in the soil
-      }
-    } catch (...) {
-#pragma omp critical(railvib_receiver_velocities)
-      if (!failure) failure = std::current_exception();
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
-  ReceiverVelocities out;
-  out.dt_s = loads.dt_s;
-  out.decay_rate_per_s = plan.decay_rate_per_s();
-  out.frequencies = bins;
   out.force_energy_above_band = energy_total > 0.0 ? energy_above / energy_total : 0.0;
-  for (const auto& s : spectrum) {
+  for (const auto& s : spectrum_) {
     std::array<std::vector<double>, 3> v;
-    for (int c = 0; c < 3; ++c)
-      v[static_cast<std::size_t>(c)] = damped_inverse(plan, s[static_cast<std::size_t>(c)], output_samples);
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::vector<Complex> bins(s[c].begin(), s[c].begin() + static_cast<long>(plan.bins()));
+      v[c] = damped_inverse(plan, bins, output_samples);
+    }
     out.velocity_m_per_s.push_back(std::move(v));
   }
   return out;
+}
+
+ReceiverVelocities receiver_velocities(const std::vector<SoilLayer>& profile, const VerticalLoads& loads,
+                                       const std::vector<Receiver>& receivers, double band_limit_hz,
+                                       const WavenumberIntegrationOptions& options) {
+  SuperpositionSpectra spectra(profile, loads, receivers, band_limit_hz, options);
+  spectra.extend_to(band_limit_hz);
+  return spectra.velocities(band_limit_hz);
 }
 
 }  // namespace railvib::halfspace

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -26,26 +27,51 @@ double shortest_shear_wavelength(const std::vector<SoilLayer>& profile, ComplexF
   return w > 0.0 ? 2.0 * std::numbers::pi * slowest / w : std::numeric_limits<double>::infinity();
 }
 
-/// The regular ring integrals on r_j = j h, interpolated by 6-point Lagrange.
+/// The 6-point Lagrange stencil of a uniform table at s = r/h: its first index and weights.
+struct Stencil {
+  int first = 0;
+  std::array<double, 6> weight{};
+};
+
+/// The stencil around s among the table's n >= 6 entries, by prefix and suffix products of
+/// (t − j) and the fixed denominators Π_{j≠i}(i − j) = (−1)^{5−i} i! (5 − i)!.
+inline Stencil lagrange_stencil(double s, int n) {
+  constexpr std::array<double, 6> inverse_denominator = {-1.0 / 120.0, 1.0 / 24.0,  -1.0 / 12.0,
+                                                         1.0 / 12.0,   -1.0 / 24.0, 1.0 / 120.0};
+  Stencil out;
+  out.first = std::clamp(static_cast<int>(std::floor(s)) - 2, 0, n - 6);
+  const double t = s - out.first;
+  std::array<double, 6> left{}, right{};
+  left[0] = 1.0;
+  right[5] = 1.0;
+  for (int j = 1; j < 6; ++j) left[j] = left[j - 1] * (t - (j - 1));
+  for (int j = 4; j >= 0; --j) right[j] = right[j + 1] * (t - (j + 1));
+  for (int i = 0; i < 6; ++i) out.weight[i] = left[i] * right[i] * inverse_denominator[i];
+  return out;
+}
+
+/// The regular ring integrals on r_j = j h (RingIntegrator::on_grid), interpolated by 6-point
+/// Lagrange; the vertical-load pair (u_z, u_r) also kept apart for the fast footprint sums.
 class RingTable {
  public:
   RingTable(const RingIntegrator& ring, double max_distance, double spacing) : h_(spacing) {
     const int n = std::max(6, static_cast<int>(std::ceil(max_distance / spacing)) + 3);
-    values_.reserve(static_cast<std::size_t>(n));
-    for (int j = 0; j < n; ++j) values_.push_back(ring.at(std::min(j * h_, max_distance), false));
+    // The grid stops at the integrator's reach; the last few stencil points are clamped to it.
+    const auto on_grid =
+        static_cast<std::size_t>(std::min<double>(n, std::floor(max_distance / spacing) + 1.0));
+    values_ = ring.on_grid(spacing, on_grid, false);
+    if (values_.size() < static_cast<std::size_t>(n))
+      values_.resize(static_cast<std::size_t>(n), ring.at(max_distance, false));
+    vertical_.reserve(values_.size());
+    for (const RingResponse& v : values_) vertical_.push_back({v.vertical_z, v.vertical_r});
   }
 
   [[nodiscard]] RingResponse at(double r) const {
-    const int n = static_cast<int>(values_.size());
-    const double s = r / h_;
-    const int first = std::clamp(static_cast<int>(std::floor(s)) - 2, 0, n - 6);
+    const Stencil st = lagrange_stencil(r / h_, static_cast<int>(values_.size()));
     RingResponse out{};
     for (int i = 0; i < 6; ++i) {
-      double weight = 1.0;
-      for (int j = 0; j < 6; ++j) {
-        if (j != i) weight *= (s - (first + j)) / static_cast<double>(i - j);
-      }
-      const RingResponse& v = values_[static_cast<std::size_t>(first + i)];
+      const double weight = st.weight[static_cast<std::size_t>(i)];
+      const RingResponse& v = values_[static_cast<std::size_t>(st.first + i)];
       out.vertical_z += weight * v.vertical_z;
       out.vertical_r += weight * v.vertical_r;
       out.horizontal_sum += weight * v.horizontal_sum;
@@ -55,9 +81,22 @@ class RingTable {
     return out;
   }
 
+  /// u_z and u_r of the regular part under a vertical load at r.
+  [[nodiscard]] std::array<Complex, 2> vertical_at(double r) const {
+    const Stencil st = lagrange_stencil(r / h_, static_cast<int>(vertical_.size()));
+    Complex z = 0.0, radial = 0.0;
+    for (int i = 0; i < 6; ++i) {
+      const auto& v = vertical_[static_cast<std::size_t>(st.first + i)];
+      z += st.weight[static_cast<std::size_t>(i)] * v[0];
+      radial += st.weight[static_cast<std::size_t>(i)] * v[1];
+    }
+    return {z, radial};
+  }
+
  private:
   double h_;
   std::vector<RingResponse> values_;
+  std::vector<std::array<Complex, 2>> vertical_;
 };
 
 /// Rotation about z by α, as a 3×3 matrix acting on (x, y, z).
@@ -100,79 +139,183 @@ void fan_rule(double length, double width, const Eigen::Vector2d& c, const Gauss
   }
 }
 
-std::vector<Eigen::Matrix3cd> rectangle_flexibilities(const std::vector<SoilLayer>& profile,
-                                                      ComplexFrequency omega, const SurfaceLoad& load,
-                                                      const std::vector<Eigen::Vector2d>& offsets,
-                                                      RingComponents components,
-                                                      const WavenumberIntegrationOptions& options) {
-  const double half_diagonal = 0.5 * std::hypot(load.length_m, load.width_m);
+/// Table spacing of the regular part, as a fraction of 2π/k_max: four points per period of the
+/// integral's highest wavenumber, whose truncation ripple sets the table's smoothness (at low
+/// frequency, where k_max is held at 12 / top-layer thickness, as well as at high).
+constexpr double kTablePointsPerCutoffPeriod = 4.0;
+
+}  // namespace
+
+/// What does not depend on the frequency: the footprint's axes, each offset in them, its nearest
+/// footprint point, whether it is near the footprint, and its static solution (per unit μ).
+struct SurfaceFlexibilities::Rectangle {
+  Eigen::Matrix3d to_global;
+  Eigen::Vector2d along, across;
+  std::vector<Eigen::Vector2d> nearest;
+  std::vector<char> near;
+  /// By how much the distance to the receiver varies along a side of the footprint [m].
+  std::vector<double> distance_range_along, distance_range_across;
+  std::vector<Eigen::Matrix3d> static_global;
+};
+
+namespace {
+
+/// max − min of √((x − a)² + y²) over a ∈ [−L/2, L/2], with |y| the smallest distance across the
+/// other side's extent [y_c − W/2, y_c + W/2] (where the variation is largest).
+double distance_range(double x, double y_centre, double length, double width) {
+  const double y = std::max(0.0, std::abs(y_centre) - 0.5 * width);
+  const double nearest = std::hypot(x - std::clamp(x, -0.5 * length, 0.5 * length), y);
+  const double farthest = std::max(std::hypot(x + 0.5 * length, y), std::hypot(x - 0.5 * length, y));
+  return farthest - nearest;
+}
+
+}  // namespace
+
+SurfaceFlexibilities::SurfaceFlexibilities(const std::vector<SoilLayer>& profile, const SurfaceLoad& load,
+                                           std::vector<Eigen::Vector2d> offsets_m, RingComponents components,
+                                           const WavenumberIntegrationOptions& options)
+    : profile_(profile),
+      load_(load),
+      offsets_(std::move(offsets_m)),
+      components_(components),
+      options_(options) {
+  RAILVIB_VERIFY(!profile_.empty(), "the soil profile has no layer");
+  if (load_.shape != SurfaceLoad::Shape::rectangle) {
+    for (const auto& d : offsets_) {
+      if (load_.shape == SurfaceLoad::Shape::point && !(d.norm() > 0.0)) {
+        throw InvalidInput(
+            "a receiver coincides with the point load: its response is singular; use "
+            "load = \"circle\" or move the receiver");
+      }
+    }
+    return;
+  }
+  auto rectangle = std::make_shared<Rectangle>();
+  rectangle->to_global = rotation(load_.angle_rad);
+  rectangle->along = rectangle->to_global.block<2, 1>(0, 0);
+  rectangle->across = rectangle->to_global.block<2, 1>(0, 1);
+  const double nu = profile_.front().poisson_ratio;
+  for (const auto& d : offsets_) {
+    const Eigen::Vector3d local = rectangle->to_global.transpose() * Eigen::Vector3d(d.x(), d.y(), 0.0);
+    const Eigen::Vector2d nearest(std::clamp(local.x(), -0.5 * load_.length_m, 0.5 * load_.length_m),
+                                  std::clamp(local.y(), -0.5 * load_.width_m, 0.5 * load_.width_m));
+    rectangle->nearest.push_back(nearest);
+    rectangle->near.push_back((local.head<2>() - nearest).norm() <
+                              0.1 * std::max(load_.length_m, load_.width_m));
+    rectangle->distance_range_along.push_back(
+        distance_range(local.x(), local.y(), load_.length_m, load_.width_m));
+    rectangle->distance_range_across.push_back(
+        distance_range(local.y(), local.x(), load_.width_m, load_.length_m));
+    const Eigen::Matrix3d f0 =
+        static_rectangle_flexibility(1.0, nu, load_.length_m, load_.width_m, local.x(), local.y());
+    rectangle->static_global.push_back(rectangle->to_global * f0 * rectangle->to_global.transpose());
+  }
+  rectangle_ = std::move(rectangle);
+}
+
+std::vector<Eigen::Matrix3cd> SurfaceFlexibilities::at(ComplexFrequency omega) const {
+  if (load_.shape == SurfaceLoad::Shape::rectangle) return rectangle_at(omega);
+  const bool disc = load_.shape == SurfaceLoad::Shape::disc;
+  double reach = disc ? load_.radius_m : 0.0;
+  for (const auto& d : offsets_) reach = std::max(reach, d.norm());
+  const RingIntegrator ring(profile_, omega, reach, disc ? AxisymmetricShape::disc : AxisymmetricShape::point,
+                            load_.radius_m, components_, options_);
+  std::vector<Eigen::Matrix3cd> out;
+  out.reserve(offsets_.size());
+  for (const auto& d : offsets_) out.push_back(ring_flexibility(ring.at(d.norm()), d.x(), d.y()));
+  return out;
+}
+
+std::vector<Eigen::Matrix3cd> SurfaceFlexibilities::rectangle_at(ComplexFrequency omega) const {
+  const Rectangle& geometry = *rectangle_;
+  const double half_diagonal = 0.5 * std::hypot(load_.length_m, load_.width_m);
   double reach = half_diagonal;
-  for (const auto& d : offsets) reach = std::max(reach, d.norm() + half_diagonal);
-  const double wavelength = shortest_shear_wavelength(profile, omega);
+  for (const auto& d : offsets_) reach = std::max(reach, d.norm() + half_diagonal);
+  const double wavelength = shortest_shear_wavelength(profile_, omega);
   // The table runs 6 spacings past the farthest distance, so that the 6-point stencil of every
   // needed distance holds true values.
-  const double spacing = std::min(wavelength / 24.0, reach / 8.0) / options.footprint_oversampling;
+  const double kmax = wavenumber_limit_rad_per_m(profile_, omega, AxisymmetricShape::point, 0.0, options_);
+  const double cutoff_period = kmax > 0.0 ? 2.0 * std::numbers::pi / kmax : reach;
+  const double spacing =
+      std::min(cutoff_period / kTablePointsPerCutoffPeriod, reach / 8.0) / options_.footprint_oversampling;
   const double table_reach = reach + 6.0 * spacing;
-  const RingIntegrator ring(profile, omega, table_reach, AxisymmetricShape::point, 0.0, components, options);
+  const RingIntegrator ring(profile_, omega, table_reach, AxisymmetricShape::point, 0.0, components_,
+                            options_);
   const RingTable table(ring, table_reach, spacing);
 
-  // Footprint quadrature in the rectangle's own axes (a, b), rotated to x, y.
-  auto order = [&](double side) {
+  // Footprint quadrature in the rectangle's own axes (a, b), rotated to x, y: Gauss–Legendre of
+  // order 2.2 P + 8 along each side, P the periods (shortest shear wavelength) by which the
+  // distance to the receiver varies along that side (at most its length).
+  auto order = [&](double range) {
     return std::clamp(
-        static_cast<int>(std::ceil(options.footprint_oversampling * (2.2 * side / wavelength + 8.0))), 8,
+        static_cast<int>(std::ceil(options_.footprint_oversampling * (2.2 * range / wavelength + 8.0))), 8,
         256);
   };
-  const GaussLegendreRule& rule_a = gauss_legendre(order(load.length_m));
-  const GaussLegendreRule& rule_b = gauss_legendre(order(load.width_m));
-  const std::vector<double>&xa = rule_a.nodes, &wa = rule_a.weights, &xb = rule_b.nodes, &wb = rule_b.weights;
-  const Eigen::Matrix3d to_global = rotation(load.angle_rad);
-  const Eigen::Vector2d along = to_global.block<2, 1>(0, 0), across = to_global.block<2, 1>(0, 1);
+  auto tensor_rule = [&](std::size_t o, std::vector<Eigen::Vector2d>& points, std::vector<double>& weights) {
+    const GaussLegendreRule& rule_a = gauss_legendre(order(geometry.distance_range_along[o]));
+    const GaussLegendreRule& rule_b = gauss_legendre(order(geometry.distance_range_across[o]));
+    points.clear();
+    weights.clear();
+    for (std::size_t i = 0; i < rule_a.nodes.size(); ++i) {
+      for (std::size_t j = 0; j < rule_b.nodes.size(); ++j) {
+        points.push_back(0.5 * load_.length_m * rule_a.nodes[i] * geometry.along +
+                         0.5 * load_.width_m * rule_b.nodes[j] * geometry.across);
+        weights.push_back(0.25 * rule_a.weights[i] * rule_b.weights[j]);  // Σ = 1: a unit total load
+      }
+    }
+  };
   std::vector<Eigen::Vector2d> points;
   std::vector<double> weights;
-  for (std::size_t i = 0; i < xa.size(); ++i) {
-    for (std::size_t j = 0; j < xb.size(); ++j) {
-      points.push_back(0.5 * load.length_m * xa[i] * along + 0.5 * load.width_m * xb[j] * across);
-      weights.push_back(0.25 * wa[i] * wb[j]);  // Σ = 1: a unit total load
-    }
-  }
 
-  const SoilLayer& top = profile.front();
+  const SoilLayer& top = profile_.front();
   const Complex mu = top.shear_modulus_pa() * Complex(1.0, 2.0 * top.damping_ratio);
   // Receivers on the footprint or closer to it than a tenth of its size get the fan rule around
   // their nearest footprint point; the others, whose integrand is analytic over the footprint,
-  // the tensor rule.
-  const GaussLegendreRule& rule_fan = gauss_legendre(order(std::max(load.length_m, load.width_m)));
+  // the tensor rule (for vertical loads alone, only the vertical column).
+  const GaussLegendreRule& rule_fan = gauss_legendre(order(std::max(load_.length_m, load_.width_m)));
   std::vector<Eigen::Vector2d> fan_points;
   std::vector<double> fan_weights;
   std::vector<Eigen::Matrix3cd> out;
-  out.reserve(offsets.size());
-  for (const auto& d : offsets) {
-    const Eigen::Vector3d local = to_global.transpose() * Eigen::Vector3d(d.x(), d.y(), 0.0);
-    const Eigen::Vector2d nearest(std::clamp(local.x(), -0.5 * load.length_m, 0.5 * load.length_m),
-                                  std::clamp(local.y(), -0.5 * load.width_m, 0.5 * load.width_m));
-    const bool near = (local.head<2>() - nearest).norm() < 0.1 * std::max(load.length_m, load.width_m);
+  out.reserve(offsets_.size());
+  for (std::size_t o = 0; o < offsets_.size(); ++o) {
+    const Eigen::Vector2d& d = offsets_[o];
     Eigen::Matrix3cd f = Eigen::Matrix3cd::Zero();
-    if (near) {
-      fan_rule(load.length_m, load.width_m, nearest, rule_fan, fan_points, fan_weights);
+    if (geometry.near[o]) {
+      fan_rule(load_.length_m, load_.width_m, geometry.nearest[o], rule_fan, fan_points, fan_weights);
       for (std::size_t q = 0; q < fan_points.size(); ++q) {
-        const Eigen::Vector2d e = d - (fan_points[q].x() * along + fan_points[q].y() * across);
+        const Eigen::Vector2d e =
+            d - (fan_points[q].x() * geometry.along + fan_points[q].y() * geometry.across);
         f += fan_weights[q] * ring_flexibility(table.at(e.norm()), e.x(), e.y());
       }
+    } else if (!components_.horizontal) {
+      tensor_rule(o, points, weights);
+      Complex uz = 0.0, ux = 0.0, uy = 0.0;
+      for (std::size_t q = 0; q < points.size(); ++q) {
+        const double ex = d.x() - points[q].x(), ey = d.y() - points[q].y();
+        const double r = std::sqrt(ex * ex + ey * ey);
+        const auto [z, radial] = table.vertical_at(r);
+        const double w = weights[q], wr = w / r;
+        uz += w * z;
+        ux += (wr * ex) * radial;
+        uy += (wr * ey) * radial;
+      }
+      f(0, 2) = ux;
+      f(1, 2) = uy;
+      f(2, 2) = uz;
     } else {
+      tensor_rule(o, points, weights);
       for (std::size_t q = 0; q < points.size(); ++q) {
         const Eigen::Vector2d e = d - points[q];
         f += weights[q] * ring_flexibility(table.at(e.norm()), e.x(), e.y());
       }
     }
-    const Eigen::Matrix3d f0 = static_rectangle_flexibility(1.0, top.poisson_ratio, load.length_m,
-                                                            load.width_m, local.x(), local.y());
-    f += (to_global * f0 * to_global.transpose()).cast<Complex>() / mu;
+    f += geometry.static_global[o].cast<Complex>() / mu;
     out.push_back(f);
   }
   return out;
 }
 
-}  // namespace
+namespace {}  // namespace
 
 SurfaceLoad surface_load(const HalfspaceBlock& block) {
   SurfaceLoad load;
@@ -197,25 +340,7 @@ std::vector<Eigen::Matrix3cd> surface_flexibilities(const std::vector<SoilLayer>
                                                     const std::vector<Eigen::Vector2d>& offsets,
                                                     RingComponents components,
                                                     const WavenumberIntegrationOptions& options) {
-  if (load.shape == SurfaceLoad::Shape::rectangle) {
-    return rectangle_flexibilities(profile, omega, load, offsets, components, options);
-  }
-  const bool disc = load.shape == SurfaceLoad::Shape::disc;
-  double reach = disc ? load.radius_m : 0.0;
-  for (const auto& d : offsets) {
-    if (!disc && !(d.norm() > 0.0)) {
-      throw InvalidInput(
-          "a receiver coincides with the point load: its response is singular; use "
-          "load = \"circle\" or move the receiver");
-    }
-    reach = std::max(reach, d.norm());
-  }
-  const RingIntegrator ring(profile, omega, reach, disc ? AxisymmetricShape::disc : AxisymmetricShape::point,
-                            load.radius_m, components, options);
-  std::vector<Eigen::Matrix3cd> out;
-  out.reserve(offsets.size());
-  for (const auto& d : offsets) out.push_back(ring_flexibility(ring.at(d.norm()), d.x(), d.y()));
-  return out;
+  return SurfaceFlexibilities(profile, load, offsets, components, options).at(omega);
 }
 
 std::vector<std::vector<Eigen::Matrix3cd>> frequency_sweep(const std::vector<SoilLayer>& profile,
@@ -224,14 +349,14 @@ std::vector<std::vector<Eigen::Matrix3cd>> frequency_sweep(const std::vector<Soi
                                                            const std::vector<Eigen::Vector2d>& offsets,
                                                            RingComponents components,
                                                            const WavenumberIntegrationOptions& options) {
+  const SurfaceFlexibilities flexibilities(profile, load, offsets, components, options);
   std::vector<std::vector<Eigen::Matrix3cd>> out(omegas.size());
   std::exception_ptr failure;
   const auto count = static_cast<long>(omegas.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long i = 0; i < count; ++i) {
     try {
-      out[static_cast<std::size_t>(i)] = surface_flexibilities(profile, omegas[static_cast<std::size_t>(i)],
-                                                               load, offsets, components, options);
+      out[static_cast<std::size_t>(i)] = flexibilities.at(omegas[static_cast<std::size_t>(i)]);
     } catch (...) {
 #pragma omp critical(railvib_frequency_sweep)
       if (!failure) failure = std::current_exception();

@@ -130,9 +130,16 @@ SynthesisPlan plan_synthesis(double dt_s, std::size_t input_samples, double resp
   const std::size_t output_samples =
       input_samples + static_cast<std::size_t>(std::max(response_samples_real, 0.0));
 
-  // The padding: T >= T_out and e^{η T_out} = ε^{−T_out/T} <= max_amplification.
-  const double stretch = std::max(1.0, std::log(1.0 / epsilon) / std::log(max_amplification));
-  const double minimum_length = std::ceil(stretch * static_cast<double>(output_samples) - 1e-9);
+  if (options.kept_output_samples > output_samples) {
+    reject(where + "SynthesisOptions::kept_output_samples = " + std::to_string(options.kept_output_samples) +
+           ": exceeds the output window of " + std::to_string(output_samples) + " samples");
+  }
+  const std::size_t kept = options.kept_output_samples > 0 ? options.kept_output_samples : output_samples;
+
+  // The padding: T >= T_out and e^{η T_kept} = ε^{−T_kept/T} <= max_amplification.
+  const double stretch = std::log(1.0 / epsilon) / std::log(max_amplification);
+  const double minimum_length =
+      std::ceil(std::max(static_cast<double>(output_samples), stretch * static_cast<double>(kept)) - 1e-9);
   if (minimum_length > kLargestLength) {
     reject(where + "SynthesisOptions::wrap_around_suppression = " + format_value(epsilon) +
            " with max_amplification = " + format_value(max_amplification) + " needs " +
@@ -155,7 +162,7 @@ SynthesisPlan plan_synthesis(double dt_s, std::size_t input_samples, double resp
   plan.padded_samples_ = n;
   plan.decay_rate_per_s_ = epsilon == 1.0 ? 0.0 : std::log(1.0 / epsilon) / period_s;
   plan.wrap_around_suppression_ = std::exp(-plan.decay_rate_per_s_ * period_s);
-  plan.amplification_ = std::exp(plan.decay_rate_per_s_ * static_cast<double>(output_samples - 1) * dt_s);
+  plan.amplification_ = std::exp(plan.decay_rate_per_s_ * static_cast<double>(kept - 1) * dt_s);
   plan.band_limit_hz_ = band_limit_hz;
   const double taper_start_hz = (1.0 - options.taper_fraction) * band_limit_hz;
   plan.frequency_hz_.resize(last_bin + 1);

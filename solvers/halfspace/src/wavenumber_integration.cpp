@@ -10,11 +10,24 @@
 #include <optional>
 
 #include "railvib/common/errors.hpp"
+#include "railvib/halfspace/bessel_sums.hpp"
 #include "railvib/halfspace/gauss_legendre.hpp"
 #include "railvib/halfspace/lamb_closed_form.hpp"
 #include "railvib/halfspace/static_closed_form.hpp"
 
 namespace railvib::halfspace {
+
+namespace detail {
+
+/// One Gauss–Kronrod panel: its nodes' integrands (zz, xz, ½(xx + yy), ½(xx − yy), zx) and its
+/// error estimate.
+struct Panel {
+  double a = 0.0, b = 0.0;
+  std::array<std::array<std::complex<double>, 5>, 15> values;
+  double error = 0.0, l1 = 0.0;
+};
+
+}  // namespace detail
 
 namespace {
 
@@ -121,12 +134,7 @@ class KernelFunction {
   Complex mu_;
 };
 
-/// One Gauss–Kronrod panel: its nodes' integrands and its error estimate.
-struct Panel {
-  double a = 0.0, b = 0.0;
-  std::array<Kernel, kPanelNodes> values;
-  double error = 0.0, l1 = 0.0;
-};
+using detail::Panel;
 
 double panel_node(const Panel& p, int i) {
   const double centre = 0.5 * (p.a + p.b), half = 0.5 * (p.b - p.a);
@@ -223,6 +231,18 @@ std::optional<Complex> refine_pole(double k0, double h, const Scalar& g) {
 
 }  // namespace
 
+double wavenumber_limit_rad_per_m(const std::vector<SoilLayer>& profile, ComplexFrequency omega,
+                                  AxisymmetricShape shape, double disc_radius_m,
+                                  const WavenumberIntegrationOptions& options) {
+  double slowest_shear = INFINITY;
+  for (const SoilLayer& layer : profile)
+    slowest_shear = std::min(slowest_shear, layer.shear_wave_speed_m_per_s());
+  double kmax = options.kmax_factor * std::abs(omega) / slowest_shear;
+  if (profile.size() > 1) kmax = std::max(kmax, 12.0 / profile.front().thickness_m);
+  if (shape == AxisymmetricShape::disc) kmax = std::max(kmax, 60.0 / disc_radius_m);
+  return kmax;
+}
+
 RingIntegrator::RingIntegrator(const std::vector<SoilLayer>& profile, ComplexFrequency omega,
                                double max_distance_m, AxisymmetricShape shape, double disc_radius_m,
                                RingComponents components, const WavenumberIntegrationOptions& options)
@@ -237,11 +257,10 @@ RingIntegrator::RingIntegrator(const std::vector<SoilLayer>& profile, ComplexFre
 
   // Wave speeds and the wavenumber range.
   const double w = std::abs(omega.real());
-  double slowest_shear = INFINITY, fastest_shear = 0.0, slowest_rayleigh = INFINITY;
+  double fastest_shear = 0.0, slowest_rayleigh = INFINITY;
   std::vector<double> breakpoints{0.0};
   for (const SoilLayer& layer : profile) {
     const double cs = layer.shear_wave_speed_m_per_s(), cp = layer.compression_wave_speed_m_per_s();
-    slowest_shear = std::min(slowest_shear, cs);
     fastest_shear = std::max(fastest_shear, cs);
     slowest_rayleigh = std::min(slowest_rayleigh, cs * rayleigh_to_shear_speed_ratio(layer.poisson_ratio));
     if (w > 0.0) {
@@ -249,9 +268,7 @@ RingIntegrator::RingIntegrator(const std::vector<SoilLayer>& profile, ComplexFre
       breakpoints.push_back(w / cs);
     }
   }
-  double kmax = options.kmax_factor * std::abs(omega) / slowest_shear;
-  if (profile.size() > 1) kmax = std::max(kmax, 12.0 / top.thickness_m);
-  if (shape == AxisymmetricShape::disc) kmax = std::max(kmax, 60.0 / disc_radius_m);
+  double kmax = wavenumber_limit_rad_per_m(profile, omega, shape, disc_radius_m, options);
   if (!(kmax > 0.0)) kmax = 1.0 / max_distance_m;  // homogeneous and static: nothing to integrate
   summary_.kmax_rad_per_m = kmax;
 
@@ -351,17 +368,31 @@ RingIntegrator::RingIntegrator(const std::vector<SoilLayer>& profile, ComplexFre
   summary_.panels = static_cast<int>(panels.size());
   summary_.error_estimate = l1 > 0.0 ? error / l1 : 0.0;
 
-  // Receiver quadrature: a panel spanning P periods of J(k r_max) keeps its Kronrod nodes while
-  // they suffice, otherwise gets Gauss–Legendre nodes of order 2.2 P + 12 (at most 128 per
-  // sub-panel); `oversampling` scales P (tests double it).
-  const double period = kTwoPi / max_distance_m;
+  build_receiver_quadrature(panels, options);
+  summary_.nodes = static_cast<int>(nodes_.size());
+}
+
+void RingIntegrator::build_receiver_quadrature(const std::vector<Panel>& panels,
+                                               const WavenumberIntegrationOptions& options) {
+  // A panel spanning P < 0.5 periods of J(k r_max) (the narrow panels around poles, where the
+  // kernel varies fast and J slowly) keeps the 7 Gauss nodes of its Kronrod rule, whose error the
+  // adaptivity has just bounded; one of P < 1.36 keeps its 15 Kronrod nodes; a wider one gets
+  // Gauss–Legendre nodes of order 2.2 P + 12 (at most 128 per sub-panel) from the interpolated
+  // kernel; `oversampling` scales P (tests double it). (Gauss nodes up to P = 1, or one
+  // Gauss–Legendre rule over runs of wide panels, save under 10 % of the tram superposition's
+  // time and move the ring integrals at r_max by 1–7e-7 of the near response: not worth it.)
+  const double period = kTwoPi / max_distance_m_;
   for (const Panel& p : panels) {
     const double periods = options.oscillation_oversampling * (p.b - p.a) / period;
     if (oscillation_order(periods) <= kPanelNodes) {
+      const bool gauss_only = periods < 0.5;
       for (int i = 0; i < kPanelNodes; ++i) {
+        const int j = i < 7 ? i : 14 - i;
+        if (gauss_only && j % 2 == 0) continue;
         Node node;
         node.k = panel_node(p, i);
-        const double weight = panel_weight(p, i);
+        const double weight = gauss_only ? 0.5 * (p.b - p.a) * kGaussWeights[static_cast<std::size_t>(j / 2)]
+                                         : panel_weight(p, i);
         for (std::size_t m = 0; m < 5; ++m) node.c[m] = weight * p.values[static_cast<std::size_t>(i)][m];
         nodes_.push_back(node);
       }
@@ -383,7 +414,7 @@ RingIntegrator::RingIntegrator(const std::vector<SoilLayer>& profile, ComplexFre
       }
     }
   }
-  summary_.nodes = static_cast<int>(nodes_.size());
+  std::sort(nodes_.begin(), nodes_.end(), [](const Node& a, const Node& b) { return a.k < b.k; });
 }
 
 RingResponse RingIntegrator::static_part(double r) const {
@@ -417,16 +448,23 @@ RingResponse RingIntegrator::at(double r, bool include_static) const {
       }
     }
   }
-  if (kappa_ > 0.0) {  // closed-form transforms of the tail terms
+  RingResponse ring{sums[0], sums[1], sums[2], sums[3], sums[4]};
+  add_closed_forms(ring, r, include_static);
+  return ring;
+}
+
+void RingIntegrator::add_closed_forms(RingResponse& ring, double r, bool include_static) const {
+  // Closed-form transforms of the tail terms; beyond κr = 45 they are below 3e-20 of their value
+  // at r = 0 (e^{−x}, and K₀(x) < e^{−x} for x > 1), far below the integration tolerance.
+  if (kappa_ > 0.0 && kappa_ * r < 45.0) {
     const double e = std::exp(-kappa_ * r) / kTwoPi;
     const double k0 = r > 0.0 ? r * std::cyl_bessel_k(0.0, kappa_ * r) / (2.0 * kTwoPi) : 0.0;
-    sums[0] += tail_[0] * e / kappa_;
-    sums[1] += -kI * tail_[1] * k0;
-    sums[2] += tail_[2] * e / kappa_;
-    sums[3] += tail_[3] * r * e / 3.0;
-    sums[4] += -kI * tail_[4] * k0;
+    ring.vertical_z += tail_[0] * e / kappa_;
+    ring.vertical_r += -kI * tail_[1] * k0;
+    ring.horizontal_sum += tail_[2] * e / kappa_;
+    ring.horizontal_difference += tail_[3] * r * e / 3.0;
+    ring.horizontal_z += -kI * tail_[4] * k0;
   }
-  RingResponse ring{sums[0], sums[1], sums[2], sums[3], sums[4]};
   if (include_static) {
     const RingResponse s = static_part(r);
     ring.vertical_z += s.vertical_z;
@@ -438,7 +476,42 @@ RingResponse RingIntegrator::at(double r, bool include_static) const {
   if (!components_.vertical) ring.vertical_z = 0.0;
   if (!components_.radial) ring.vertical_r = 0.0;
   if (!components_.horizontal) ring.horizontal_sum = ring.horizontal_difference = ring.horizontal_z = 0.0;
-  return ring;
+}
+
+std::vector<RingResponse> RingIntegrator::on_grid(double spacing, std::size_t count,
+                                                  bool include_static) const {
+  RAILVIB_VERIFY(spacing > 0.0, "the grid spacing must be > 0");
+  const double last = count > 0 ? static_cast<double>(count - 1) * spacing : 0.0;
+  RAILVIB_VERIFY(last <= max_distance_m_ * (1.0 + 1e-12),
+                 fmt::format("distance {} m outside [0, {}] m", last, max_distance_m_));
+  // One sum per component asked for: (component index, Bessel order).
+  std::vector<std::pair<int, int>> wanted;
+  if (components_.vertical) wanted.emplace_back(0, 0);
+  if (components_.radial || components_.horizontal) wanted.emplace_back(1, 1);
+  if (components_.horizontal) {
+    wanted.emplace_back(2, 0);
+    wanted.emplace_back(3, 2);
+    wanted.emplace_back(4, 1);
+  }
+  BesselSumTerms terms;
+  terms.wavenumber_rad_per_m.reserve(nodes_.size());
+  for (const Node& node : nodes_) terms.wavenumber_rad_per_m.push_back(node.k);
+  for (const auto& [component, order] : wanted) {
+    std::vector<Complex> c(nodes_.size());
+    for (std::size_t i = 0; i < nodes_.size(); ++i) c[i] = nodes_[i].c[component];
+    terms.coefficients.push_back(std::move(c));
+    terms.order.push_back(order);
+  }
+  const auto sums = uniform_bessel_sums(terms, spacing, count);
+  std::vector<RingResponse> out(count);
+  for (std::size_t j = 0; j < count; ++j) {
+    Complex values[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+    for (std::size_t q = 0; q < wanted.size(); ++q) values[wanted[q].first] = sums[j][q];
+    RingResponse ring{values[0], values[1], values[2], values[3], values[4]};
+    add_closed_forms(ring, static_cast<double>(j) * spacing, include_static);
+    out[j] = ring;
+  }
+  return out;
 }
 
 Eigen::Matrix3cd ring_flexibility(const RingResponse& ring, double dx, double dy) {

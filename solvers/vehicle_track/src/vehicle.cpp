@@ -13,7 +13,11 @@ using Vector5 = Eigen::Matrix<double, 5, 1>;
 
 /// Adds a spring (or dashpot) of coefficient k between the coordinates a·q and b·q.
 void add_connection(Eigen::Matrix<double, 5, 5>& matrix, double k, const Vector5& relative) {
-  matrix += k * relative * relative.transpose();
+  // k (r_i r_j) entry by entry: the product r_i r_j is the same for (i, j) and (j, i), so the
+  // matrix stays exactly symmetric however the compiler fuses the multiply and the add.
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) matrix(i, j) += k * (relative[i] * relative[j]);
+  }
 }
 
 std::vector<double> frequencies_hz(const Eigen::MatrixXd& k, const Eigen::MatrixXd& m) {

@@ -6,5 +6,7 @@ if(NOT CMAKE_BUILD_TYPE STREQUAL "Release")
                   "'${CMAKE_BUILD_TYPE}'): timings from this build are not representative")
 endif()
 add_executable(halfspace_benchmark halfspace_benchmark.cpp)
-target_link_libraries(halfspace_benchmark PRIVATE railvib::halfspace benchmark::benchmark)
+target_link_libraries(halfspace_benchmark PRIVATE railvib::halfspace railvib::vehicle_track railvib::common
+                      benchmark::benchmark)
+target_compile_definitions(halfspace_benchmark PRIVATE RAILVIB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 railvib_set_warnings(halfspace_benchmark)

@@ -107,6 +107,29 @@ double PaddedSpectrum::filtered_energy(const FrequencyResponse& response) const 
   return energy * df;
 }
 
+PaddedSpectrum::EnergyAndRunningMaximum PaddedSpectrum::filtered_energy_and_running_rms_max(
+    const FrequencyResponse& response, double tau_s) const {
+  const double df = bin_width_hz();
+  EnergyAndRunningMaximum out;
+  for (std::size_t k = 0; k < spectrum_.size(); ++k) {
+    const std::complex<double> y = response(static_cast<double>(k) * df) * spectrum_[k];
+    out.energy += one_sided_weight(k) * std::norm(y);
+    inverse_->frequency[k][0] = y.real();
+    inverse_->frequency[k][1] = y.imag();
+  }
+  out.energy *= df;
+  fftw_execute(inverse_->plan);  // unnormalised: Σ_k Y_k e^{+i2πkn/N} over the whole circle
+  const double alpha = -std::expm1(-dt_s_ / tau_s);  // 1 − e^{−Δt/τ}, as exponential_running_rms
+  double mean_square = 0.0, largest = 0.0;
+  for (std::size_t n = 0; n < padded_length_; ++n) {
+    const double x = df * inverse_->time[n];
+    mean_square += alpha * (x * x - mean_square);
+    largest = std::max(largest, mean_square);
+  }
+  out.running_rms_max = std::sqrt(largest);
+  return out;
+}
+
 double PaddedSpectrum::band_energy(double lower_hz, double upper_hz) const {
   const double df = bin_width_hz();
   const double nyquist_hz = 0.5 / dt_s_;

@@ -47,6 +47,15 @@ class PaddedSpectrum {
   [[nodiscard]] std::vector<double> filtered(const FrequencyResponse& response, std::size_t count) const;
   /// ∫ y² dt over the padded record [unit² · s].
   [[nodiscard]] double filtered_energy(const FrequencyResponse& response) const;
+  /// Both filtered_energy and the maximum over the padded record of y's exponential running RMS
+  /// with time constant τ (running_rms.hpp's recursion), with `response` evaluated once per bin and
+  /// the filtered signal kept in the object's buffer.
+  struct EnergyAndRunningMaximum {
+    double energy = 0.0;
+    double running_rms_max = 0.0;
+  };
+  [[nodiscard]] EnergyAndRunningMaximum filtered_energy_and_running_rms_max(const FrequencyResponse& response,
+                                                                            double tau_s) const;
   /// ∫ x² dt of the spectrum's part in [lower_hz, upper_hz) (an ideal band) [unit² · s]: the one-sided
   /// density 2|X_k|² held constant over each bin's cell [(k − ½)Δf, (k + ½)Δf) (clipped to
   /// [0, f_s/2]) and integrated over the interval, so that adjacent intervals share an edge bin in

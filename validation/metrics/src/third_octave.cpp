@@ -98,10 +98,13 @@ int third_octave_band_number(double frequency_hz) {
 std::complex<double> band_filter_response(const ThirdOctaveBand& band, double frequency_hz) {
   if (!(frequency_hz > 0.0)) return 0.0;
   const double f = frequency_hz;
-  // S at s = i2πf: (s² + ω_m²)/(s B) = i (f² − f_m²)/(f B_Hz).
-  const std::complex<double> s_lp(
-      0.0, (f * f - band.centre_hz * band.centre_hz) / (f * (band.upper_hz - band.lower_hz)));
-  return 1.0 / ((s_lp + 1.0) * (s_lp * s_lp + s_lp + 1.0));
+  // S at s = i2πf: (s² + ω_m²)/(s B) = i σ, σ = (f² − f_m²)/(f B_Hz); the denominator
+  // (1 + iσ)(1 − σ² + iσ) = (1 − 2σ²) + i(2σ − σ³) has the squared magnitude 1 + σ⁶.
+  const double sigma = (f * f - band.centre_hz * band.centre_hz) / (f * (band.upper_hz - band.lower_hz));
+  const double sigma2 = sigma * sigma;
+  const double re = 1.0 - 2.0 * sigma2, im = sigma * (2.0 - sigma2);
+  const double magnitude2 = 1.0 + sigma2 * sigma2 * sigma2;
+  return {re / magnitude2, -im / magnitude2};
 }
 
 double bank_power_sum(const std::vector<ThirdOctaveBand>& bands, double frequency_hz) {
@@ -120,17 +123,15 @@ const char* to_string(BandMethod method) {
   throw NotImplemented("to_string(BandMethod)");
 }
 
-BandAnalysis third_octave_analysis(const std::vector<double>& velocity_m_per_s, double dt_s,
-                                   const std::vector<ThirdOctaveBand>& bands, BandMethod method,
-                                   double fast_time_constant_s) {
+namespace {
+
+/// The checks shared by the analyses: dt, a record, every band below the Nyquist frequency.
+void check_analysis_inputs(const std::vector<double>& velocity_m_per_s, double dt_s,
+                           const std::vector<ThirdOctaveBand>& bands) {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     throw InvalidInput(fmt::format("dt_s = {}: the sampling interval must be > 0 s", dt_s));
   }
   if (velocity_m_per_s.empty()) throw InvalidInput("third_octave_analysis: the record is empty");
-  BandAnalysis result;
-  result.bands = bands;
-  result.method = method;
-  if (bands.empty()) return result;
   const double nyquist_hz = 0.5 / dt_s;
   for (const auto& b : bands) {
     if (b.upper_hz > nyquist_hz) {
@@ -140,25 +141,61 @@ BandAnalysis third_octave_analysis(const std::vector<double>& velocity_m_per_s, 
           dt_s, 1.0 / dt_s, b.nominal_label, b.upper_hz, nyquist_hz));
     }
   }
-  const double record_s = static_cast<double>(velocity_m_per_s.size()) * dt_s;
+}
+
+/// The padded length of each method's transform [s].
+double padded_duration_s(BandMethod method, double record_s, const std::vector<ThirdOctaveBand>& bands) {
   const auto lowest = *std::min_element(
       bands.begin(), bands.end(), [](const auto& a, const auto& b) { return a.centre_hz < b.centre_hz; });
+  if (method == BandMethod::filter_bank)
+    return record_s + kRingOutTimeConstants / slowest_decay_rate_per_s(lowest);
+  return std::max(record_s, kLinesPerLowestBand / (lowest.upper_hz - lowest.lower_hz));
+}
+
+}  // namespace
+
+std::vector<double> third_octave_band_energies(const std::vector<double>& velocity_m_per_s, double dt_s,
+                                               const std::vector<ThirdOctaveBand>& bands, BandMethod method) {
+  check_analysis_inputs(velocity_m_per_s, dt_s, bands);
+  std::vector<double> energies;
+  if (bands.empty()) return energies;
+  const double record_s = static_cast<double>(velocity_m_per_s.size()) * dt_s;
+  const detail::PaddedSpectrum spectrum(velocity_m_per_s, dt_s, padded_duration_s(method, record_s, bands));
+  for (const auto& b : bands) {
+    if (method == BandMethod::filter_bank) {
+      const detail::FrequencyResponse h = [&b](double f) { return band_filter_response(b, f); };
+      energies.push_back(spectrum.filtered_energy(h));
+    } else {
+      energies.push_back(spectrum.band_energy(b.lower_hz, b.upper_hz));
+    }
+  }
+  return energies;
+}
+
+BandAnalysis third_octave_analysis(const std::vector<double>& velocity_m_per_s, double dt_s,
+                                   const std::vector<ThirdOctaveBand>& bands, BandMethod method,
+                                   double fast_time_constant_s) {
+  check_analysis_inputs(velocity_m_per_s, dt_s, bands);
+  BandAnalysis result;
+  result.bands = bands;
+  result.method = method;
+  if (bands.empty()) return result;
+  const double record_s = static_cast<double>(velocity_m_per_s.size()) * dt_s;
+  const detail::PaddedSpectrum spectrum(velocity_m_per_s, dt_s, padded_duration_s(method, record_s, bands));
   switch (method) {
     case BandMethod::filter_bank: {
-      const double ring_out_s = kRingOutTimeConstants / slowest_decay_rate_per_s(lowest);
-      const detail::PaddedSpectrum spectrum(velocity_m_per_s, dt_s, record_s + ring_out_s);
+      if (!(fast_time_constant_s > 0.0) || !std::isfinite(fast_time_constant_s)) {
+        throw InvalidInput(fmt::format("fast_time_constant_s = {}: must be > 0 s", fast_time_constant_s));
+      }
       for (const auto& b : bands) {
         const detail::FrequencyResponse h = [&b](double f) { return band_filter_response(b, f); };
-        result.energy_m2_per_s.push_back(spectrum.filtered_energy(h));
-        const auto band_signal = spectrum.filtered(h, spectrum.padded_length());
-        const auto running = exponential_running_rms(band_signal, dt_s, fast_time_constant_s);
-        result.fast_max_rms_m_per_s.push_back(*std::max_element(running.begin(), running.end()));
+        const auto band = spectrum.filtered_energy_and_running_rms_max(h, fast_time_constant_s);
+        result.energy_m2_per_s.push_back(band.energy);
+        result.fast_max_rms_m_per_s.push_back(band.running_rms_max);
       }
       return result;
     }
     case BandMethod::fft: {
-      const double padded_s = std::max(record_s, kLinesPerLowestBand / (lowest.upper_hz - lowest.lower_hz));
-      const detail::PaddedSpectrum spectrum(velocity_m_per_s, dt_s, padded_s);
       for (const auto& b : bands) {
         result.energy_m2_per_s.push_back(spectrum.band_energy(b.lower_hz, b.upper_hz));
         result.fast_max_rms_m_per_s.push_back(std::numeric_limits<double>::quiet_NaN());

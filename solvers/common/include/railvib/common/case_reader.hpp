@@ -55,6 +55,10 @@ class CaseTable {
   /// An optional number within bounds, `default_value` when absent.
   double number(std::string_view key, double default_value, const Bounds& bounds);
   std::optional<double> optional_number(std::string_view key, const Bounds& bounds);
+  /// A required key that is either a number within bounds or the string `word` (fmax_hz = "auto"):
+  /// the number, or nullopt for the word (also, after recording the error, for a bad value).
+  std::optional<double> required_number_or_word(std::string_view key, std::string_view word,
+                                                const Bounds& bounds);
 
   /// A required or optional integer in [min, max].
   std::int64_t required_integer(std::string_view key, std::int64_t min, std::int64_t max);

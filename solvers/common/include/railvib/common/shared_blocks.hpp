@@ -39,7 +39,12 @@ struct Receiver {
 /// The frequency grid and load of `railvib halfspace`.
 struct HalfspaceBlock {
   double fmin_hz = 0.5;
+  /// The band limit: a number [Hz], or, with fmax_auto, the band the superposition converges at
+  /// (the pipeline's converged_superposition; fmax_hz then holds the start of its sequence).
   double fmax_hz = 100.0;
+  bool fmax_auto = false;
+  /// The highest band limit fmax_hz = "auto" tries [Hz] (capped at the loads' Nyquist frequency).
+  double fmax_ceiling_hz = 2500.0;
   double df_hz = 0.5;
   std::string load = "circle";  ///< "point" | "circle" | "rectangle"
   double load_radius_m = 0.5;

@@ -14,11 +14,14 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <complex>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "railvib/common/shared_blocks.hpp"
 #include "railvib/halfspace/surface_response.hpp"
+#include "railvib/halfspace/time_synthesis.hpp"
 #include "railvib/halfspace/wavenumber_integration.hpp"
 
 namespace railvib::halfspace {
@@ -46,9 +49,46 @@ struct ReceiverVelocities {
   double force_energy_above_band = 0.0;
 };
 
+/// The superposition's velocity spectra at the receivers, evaluated bin by bin up to a band limit
+/// that may be raised (extend_to) without recomputing the bins below it, and synthesised at any
+/// band limit up to the one reached: the frequency grid (the padded length, the decay rate η) does
+/// not depend on the band limit, so a sequence of band limits costs what its highest does.
+class SuperpositionSpectra {
+ public:
+  /// Checks the inputs (surface receivers, one history per centre, not a point load) and plans
+  /// the synthesis; no bin is evaluated yet. `ceiling_hz` (<= the loads' Nyquist frequency) is
+  /// the highest band limit extend_to will accept.
+  SuperpositionSpectra(const std::vector<SoilLayer>& profile, const VerticalLoads& loads,
+                       const std::vector<Receiver>& receivers, double ceiling_hz,
+                       const WavenumberIntegrationOptions& options = {});
+
+  /// Evaluates the bins up to `band_limit_hz` (<= the ceiling) not evaluated yet, in parallel.
+  void extend_to(double band_limit_hz);
+  /// The highest band limit evaluated so far [Hz] (0 before the first extend_to).
+  [[nodiscard]] double band_limit_hz() const { return evaluated_hz_; }
+  /// The velocities band-limited to `band_limit_hz` (<= band_limit_hz()), with a raised-cosine
+  /// taper over its top 20 %.
+  [[nodiscard]] ReceiverVelocities velocities(double band_limit_hz) const;
+
+ private:
+  [[nodiscard]] SynthesisPlan plan_for(double band_limit_hz) const;
+
+  std::vector<SoilLayer> profile_;
+  VerticalLoads::Start start_;
+  std::size_t samples_ = 0, receivers_ = 0, sources_ = 0;
+  double dt_s_ = 0.0, settling_s_ = 0.0, ceiling_hz_ = 0.0, evaluated_hz_ = 0.0;
+  WavenumberIntegrationOptions options_;
+  std::vector<std::vector<double>> relative_forces_n_;           ///< F_s − F_s(0) (preloaded) or F_s
+  std::vector<std::vector<std::complex<double>>> load_spectra_;  ///< [s][k] on the ceiling's bins
+  std::vector<std::complex<double>> omega_;                      ///< the ceiling's bins
+  std::shared_ptr<const SurfaceFlexibilities> flexibilities_;
+  std::size_t evaluated_bins_ = 0;
+  std::vector<std::array<std::vector<std::complex<double>>, 3>> spectrum_;  ///< [j][c][k]
+};
+
 /// The velocities at `receivers` (surface points only) for the loads, band-limited to
-/// `band_limit_hz` with a raised-cosine taper over its top 20 %. Throws InvalidInput for receivers below the
-/// surface or on a point load.
+/// `band_limit_hz` with a raised-cosine taper over its top 20 % (SuperpositionSpectra at one
+/// band). Throws InvalidInput for receivers below the surface or on a point load.
 [[nodiscard]] ReceiverVelocities receiver_velocities(const std::vector<SoilLayer>& profile,
                                                      const VerticalLoads& loads,
                                                      const std::vector<Receiver>& receivers,

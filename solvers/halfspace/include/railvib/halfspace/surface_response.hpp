@@ -15,6 +15,7 @@
 
 #include <Eigen/Dense>
 #include <complex>
+#include <memory>
 #include <vector>
 
 #include "railvib/common/shared_blocks.hpp"
@@ -34,6 +35,33 @@ struct SurfaceLoad {
 
 /// The load of a [halfspace] block.
 [[nodiscard]] SurfaceLoad surface_load(const HalfspaceBlock& block);
+
+/// The surface flexibilities of one load at fixed offsets, evaluated at any number of frequencies
+/// (surface_flexibilities for each): what does not depend on the frequency, the static solution of
+/// a rectangle at every offset and the footprint's geometry, is computed once. Thread-safe `at`.
+/// For a rectangle under vertical loads alone (components.horizontal false) only the vertical
+/// column's dynamic part is summed over the footprint (the other columns hold the static part).
+class SurfaceFlexibilities {
+ public:
+  SurfaceFlexibilities(const std::vector<SoilLayer>& profile, const SurfaceLoad& load,
+                       std::vector<Eigen::Vector2d> offsets_m, RingComponents components,
+                       const WavenumberIntegrationOptions& options = {});
+
+  /// 3×3 flexibilities [m/N] at every offset at the complex angular frequency [rad/s].
+  [[nodiscard]] std::vector<Eigen::Matrix3cd> at(ComplexFrequency angular_frequency_rad_per_s) const;
+
+ private:
+  struct Rectangle;
+  [[nodiscard]] std::vector<Eigen::Matrix3cd> rectangle_at(
+      ComplexFrequency angular_frequency_rad_per_s) const;
+
+  std::vector<SoilLayer> profile_;
+  SurfaceLoad load_;
+  std::vector<Eigen::Vector2d> offsets_;
+  RingComponents components_;
+  WavenumberIntegrationOptions options_;
+  std::shared_ptr<const Rectangle> rectangle_;
+};
 
 /// 3×3 flexibilities [m/N] (u_x, u_y, u_z down per unit load along x, y, z down) at the offsets
 /// (receiver − load centre) [m], at one complex angular frequency [rad/s]. Offsets at a point

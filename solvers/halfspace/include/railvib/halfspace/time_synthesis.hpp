@@ -70,6 +70,11 @@ struct SynthesisOptions {
   /// Width of the raised-cosine taper below the band limit, as a fraction of it; [0, 1). 0: the
   /// spectrum is cut sharply at f_B.
   double taper_fraction = 0.0;
+  /// The output samples the caller keeps, when fewer than the wrap-free window (a response that
+  /// must settle before it may wrap around, but is only wanted over the input's span): the
+  /// amplification bound max_amplification then applies at the last kept sample, so that the
+  /// padding is T ≥ max(T_out, T_kept · ln(1/ε)/ln(max_amplification)). 0: the whole window.
+  std::size_t kept_output_samples = 0;
 };
 
 namespace detail {
@@ -92,8 +97,8 @@ class SynthesisPlan {
   [[nodiscard]] double decay_rate_per_s() const { return decay_rate_per_s_; }
   /// e^{−η N Δt}, the wrap-around suppression actually achieved (= the requested ε).
   [[nodiscard]] double wrap_around_suppression() const { return wrap_around_suppression_; }
-  /// e^{η (output_samples − 1) Δt}: the amplification of damped-domain errors at the last output
-  /// sample; ≤ SynthesisOptions::max_amplification.
+  /// e^{η (kept − 1) Δt}: the amplification of damped-domain errors at the last output sample
+  /// kept (SynthesisOptions::kept_output_samples, or the whole window); ≤ max_amplification.
   [[nodiscard]] double amplification() const { return amplification_; }
   /// The band limit f_B [Hz] asked for; the last bin is f_K ≤ f_B.
   [[nodiscard]] double band_limit_hz() const { return band_limit_hz_; }

@@ -73,6 +73,10 @@ struct IntegrationSummary {
   double error_estimate = 0.0;                       ///< Kronrod estimate relative to ∫|kernel| k dk
 };
 
+namespace detail {
+struct Panel;  // a Gauss–Kronrod panel of the adaptive integration (wavenumber_integration.cpp)
+}  // namespace detail
+
 /// The panels and kernel values of one frequency; `at` evaluates any distance up to r_max.
 class RingIntegrator {
  public:
@@ -85,6 +89,13 @@ class RingIntegrator {
   /// at r = 0 (used by the rectangle quadrature).
   [[nodiscard]] RingResponse at(double distance_m, bool include_static = true) const;
 
+  /// The same at r_j = j · spacing_m for j = 0 … count − 1 (all <= r_max; r = 0 needs a disc or
+  /// include_static = false), with the Bessel functions of uniform_bessel_sums
+  /// (bessel_sums.hpp): within about 1e-13 of `at` relative to Σ|weight × kernel × k|, and
+  /// 30–60 times faster when the grid is long.
+  [[nodiscard]] std::vector<RingResponse> on_grid(double spacing_m, std::size_t count,
+                                                  bool include_static = true) const;
+
   /// The static part that `at` adds: the top layer's static solution for the same load.
   [[nodiscard]] RingResponse static_part(double distance_m) const;
 
@@ -95,7 +106,13 @@ class RingIntegrator {
     double k;
     std::complex<double> c[5];  ///< weight × kernel × k, with the 1/(2π) and −i factors
   };
-  std::vector<Node> nodes_;
+  /// The nodes of the sums over k from the converged panels (see the source for the rules).
+  void build_receiver_quadrature(const std::vector<detail::Panel>& panels,
+                                 const WavenumberIntegrationOptions& options);
+  /// The tail and static terms that `at` adds to the quadrature sums at r.
+  void add_closed_forms(RingResponse& ring, double distance_m, bool include_static) const;
+
+  std::vector<Node> nodes_;  ///< ascending in k
   RingComponents components_;
   AxisymmetricShape shape_;
   double disc_radius_m_ = 0.0, max_distance_m_ = 0.0, poisson_ratio_ = 0.0;
@@ -104,6 +121,13 @@ class RingIntegrator {
   std::complex<double> tail_[5];  ///< B of the tail terms (point load)
   IntegrationSummary summary_;
 };
+
+/// The upper limit k_max of the wavenumber integral [rad/m]: kmax_factor × |ω| / c_S of the
+/// slowest layer, at least 12 / top-layer thickness (layered) and 60 / a (disc of radius a).
+[[nodiscard]] double wavenumber_limit_rad_per_m(const std::vector<SoilLayer>& profile,
+                                                ComplexFrequency angular_frequency_rad_per_s,
+                                                AxisymmetricShape shape, double disc_radius_m,
+                                                const WavenumberIntegrationOptions& options = {});
 
 /// The 3×3 flexibility (u_x, u_y, u_z down per unit load along x, y, z down) at the offset
 /// (dx, dy) from the load centre, from the ring integrals at r = √(dx² + dy²).

@@ -69,6 +69,14 @@ struct BandAnalysis {
   std::vector<double> fast_max_rms_m_per_s;
 };
 
+/// The band energies E_b alone (BandAnalysis::energy_m2_per_s, the same values), without the band
+/// signals the Max-Hold-Fast spectrum needs: one transform of the record for all bands. The same
+/// rules as third_octave_analysis.
+[[nodiscard]] std::vector<double> third_octave_band_energies(const std::vector<double>& velocity_m_per_s,
+                                                             double dt_s,
+                                                             const std::vector<ThirdOctaveBand>& bands,
+                                                             BandMethod method);
+
 /// The band analysis of a velocity record sampled at dt_s. Throws railvib::InvalidInput (naming
 /// dt_s, the band and the rule) when the highest band's upper edge lies above the Nyquist
 /// frequency 1/(2 dt_s).
