@@ -82,6 +82,43 @@ TEST(BesselSums, UniformSumsEqualTheDirectSumsOfGlibcBesselFunctions) {
   EXPECT_GT(std::abs(coarse[count - 1][0] - sums[count - 1][0]) / (l1 / 3.0), 1e-5);
 }
 
+TEST(BesselSums, SumsAtSingleDistancesEqualTheDirectSumsOfGlibcBesselFunctions) {
+  // The same terms as above at irregular distances, 0 included, up to k r = 6000 (the vectorised
+  // sine and cosine there): within the rounding of the sums.
+  std::mt19937 random(13);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  BesselSumTerms terms;
+  for (int i = 0; i < 2000; ++i) terms.wavenumber_rad_per_m.push_back(150.0 * unit(random));
+  std::sort(terms.wavenumber_rad_per_m.begin(), terms.wavenumber_rad_per_m.end());
+  terms.order = {0, 1, 2};
+  double l1 = 0.0;
+  for (int q = 0; q < 3; ++q) {
+    std::vector<Complex> c;
+    for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i) {
+      c.emplace_back(unit(random) - 0.5, unit(random) - 0.5);
+      l1 += std::abs(c.back());
+    }
+    terms.coefficients.push_back(c);
+  }
+  const PointBesselSums sums(terms);
+  double worst = 0.0;
+  for (double r : {0.0, 1e-3, 0.05, 0.3, 1.7, 4.0, 11.3, 39.9}) {
+    const auto fast = sums.at(r);
+    for (int q = 0; q < 3; ++q) {
+      Complex direct = 0.0;
+      for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i)
+        direct += terms.coefficients[q][i] * ::jn(terms.order[q], terms.wavenumber_rad_per_m[i] * r);
+      worst = std::max(worst, std::abs(fast[static_cast<std::size_t>(q)] - direct));
+    }
+  }
+  EXPECT_LT(worst / (l1 / 3.0), 1e-13);
+  // Control: 0.1 % farther gives a far larger difference.
+  Complex direct = 0.0;
+  for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i)
+    direct += terms.coefficients[0][i] * ::j0(terms.wavenumber_rad_per_m[i] * 11.3 * 1.001);
+  EXPECT_GT(std::abs(sums.at(11.3)[0] - direct) / (l1 / 3.0), 1e-5);
+}
+
 TEST(BesselSums, RingTablesOnAGridEqualTheRingIntegralsOneDistanceAtATime) {
   // The tram case's layered site at 300 Hz, point load, every component: on_grid against at().
   const std::vector<SoilLayer> site = {soil(120e6, 0.3, 1600, 3e-4, 2.5), soil(704e6, 0.3, 3500, 3e-4)};

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <utility>
 
@@ -138,17 +139,51 @@ inline T horner(const std::array<double, N>& c, T u) {
   return v;
 }
 
+/// sin x and cos x for 0 <= x < 2^30 without a library call, so that a loop of them vectorises:
+/// x = n π/2 + y with n rounded by the 1.5·2^52 trick and π/2 split in three parts (Cody & Waite;
+/// the constants of Cephes' sin.c: each product n × part is exact), then the Taylor polynomials of
+/// sin y and cos y on |y| <= π/4 to y¹⁵ and y¹⁶ (remainders below 5e-17) and the quadrant of n.
+inline void fast_sincos(double x, double& sine, double& cosine) {
+  constexpr double kTwoOverPi = 0.63661977236758134308;
+  constexpr double kRound = 6755399441055744.0;  // 1.5 · 2^52
+  constexpr double kPart1 = 1.57079625129699707031e+00, kPart2 = 7.54978941586159635335e-08,
+                   kPart3 = 5.39030252995776476554e-15;
+  const double shifted = x * kTwoOverPi + kRound;
+  const double n = shifted - kRound;
+  const double y = ((x - n * kPart1) - n * kPart2) - n * kPart3;
+  const double y2 = y * y;
+  const double sy =
+      y + y * y2 *
+              (-1.0 / 6 +
+               y2 * (1.0 / 120 + y2 * (-1.0 / 5040 +
+                                       y2 * (1.0 / 362880 +
+                                             y2 * (-1.0 / 39916800 +
+                                                   y2 * (1.0 / 6227020800 + y2 * (-1.0 / 1307674368000)))))));
+  const double cy =
+      1.0 +
+      y2 * (-0.5 +
+            y2 * (1.0 / 24 +
+                  y2 * (-1.0 / 720 +
+                        y2 * (1.0 / 40320 + y2 * (-1.0 / 3628800 +
+                                                  y2 * (1.0 / 479001600 + y2 * (-1.0 / 87178291200 +
+                                                                                y2 / 20922789888000.0)))))));
+  std::uint64_t bits;
+  __builtin_memcpy(&bits, &shifted, sizeof bits);
+  const std::uint64_t q = bits & 3u;  // n mod 4 in the low bits of the shifted mantissa
+  const bool odd = (q & 1u) != 0, negate_sine = (q & 2u) != 0, negate_cosine = ((q + 1u) & 2u) != 0;
+  const double s_abs = odd ? cy : sy, c_abs = odd ? sy : cy;
+  sine = negate_sine ? -s_abs : s_abs;
+  cosine = negate_cosine ? -c_abs : c_abs;
+}
+
 /// Scratch of one evaluation: the phases and the Bessel values of every wavenumber.
 struct Workspace {
-  explicit Workspace(const std::vector<double>& k)
-      : inverse_k(k.size()),
-        amplitude_k(k.size()),
-        cos_step(k.size()),
-        sin_step(k.size()),
-        cos_phase(k.size()),
-        sin_phase(k.size()),
-        j0(k.size()),
-        j1(k.size()) {}
+  Workspace() = default;
+  explicit Workspace(const std::vector<double>& k) { resize(k.size()); }
+  void resize(std::size_t n) {
+    for (auto* v : {&inverse_k, &amplitude_k, &cos_step, &sin_step, &cos_phase, &sin_phase, &j0, &j1})
+      v->resize(n);
+  }
   std::vector<double> inverse_k, amplitude_k, cos_step, sin_step, cos_phase, sin_phase, j0, j1;
 };
 
@@ -504,6 +539,78 @@ std::vector<std::vector<Complex>> uniform_bessel_sums(const BesselSumTerms& term
       }
     }
     if ((j0 + rows) % kPhaseRestart == 0) restart_phases(w, k, static_cast<double>(j0 + rows) * spacing);
+  }
+  return out;
+}
+
+PointBesselSums::PointBesselSums(BesselSumTerms terms) : terms_(std::move(terms)) {
+  validate_terms(terms_, 1.0);
+  const auto& k = terms_.wavenumber_rad_per_m;
+  inverse_k_.resize(k.size());
+  amplitude_k_.resize(k.size());
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    inverse_k_[i] = k[i] > 0.0 ? 1.0 / k[i] : 0.0;
+    amplitude_k_[i] = k[i] > 0.0 ? 1.0 / std::sqrt(std::numbers::pi * k[i]) : 0.0;
+  }
+  for (const auto& c : terms_.coefficients) {
+    std::vector<double> re(c.size()), im(c.size());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      re[i] = c[i].real();
+      im[i] = c[i].imag();
+    }
+    coefficients_re_.push_back(std::move(re));
+    coefficients_im_.push_back(std::move(im));
+  }
+}
+
+std::vector<Complex> PointBesselSums::at(double r) const {
+  RAILVIB_VERIFY(r >= 0.0 && std::isfinite(r), "PointBesselSums::at needs a finite r >= 0");
+  const std::vector<double>& k = terms_.wavenumber_rad_per_m;
+  const std::size_t n = k.size(), sums = terms_.order.size();
+  // Scratch kept per thread: the calls come by the thousand (receivers × frequencies), and
+  // fresh buffers each time cost more in page faults than the sums themselves.
+  thread_local Workspace w;
+  w.resize(n);
+  std::copy(inverse_k_.begin(), inverse_k_.end(), w.inverse_k.begin());
+  std::copy(amplitude_k_.begin(), amplitude_k_.end(), w.amplitude_k.begin());
+  auto first_at = [&](double x) {
+    return r == 0.0 ? n : static_cast<std::size_t>(std::lower_bound(k.begin(), k.end(), x / r) - k.begin());
+  };
+  const std::size_t first_near = first_at(kSeriesBelow), first_far = first_at(kHankelFrom),
+                    first_distant = std::max(first_far, first_at(kDistantFrom));
+  double* const zc = w.cos_phase.data();
+  double* const zs = w.sin_phase.data();
+  const double* const kk = k.data();
+#pragma omp simd
+  for (std::size_t i = first_near; i < n; ++i) fast_sincos(kk[i] * r, zs[i], zc[i]);
+  series_block(w, k, first_near, r);
+  if (first_near < first_far) hankel_block<kNearDegree>(w, near_interpolants(), first_near, first_far, r);
+  if (first_far < first_distant) hankel_block<kFarDegree>(w, far_interpolants(), first_far, first_distant, r);
+  if (first_distant < n) hankel_block<kDistantDegree>(w, distant_interpolants(), first_distant, n, r);
+  std::vector<Complex> out(sums);
+  std::vector<double> j2;
+  for (std::size_t q = 0; q < sums; ++q) {
+    const double* bessel = w.j0.data();
+    if (terms_.order[q] == 1) bessel = w.j1.data();
+    if (terms_.order[q] == 2) {
+      if (j2.empty()) {
+        j2.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          const double x = k[i] * r;
+          j2[i] = std::abs(x) < 1e-2 ? x * x / 8.0 * (1.0 - x * x / 12.0) : 2.0 * w.j1[i] / x - w.j0[i];
+        }
+      }
+      bessel = j2.data();
+    }
+    const double* const c_re = coefficients_re_[q].data();
+    const double* const c_im = coefficients_im_[q].data();
+    double re = 0.0, im = 0.0;
+#pragma omp simd reduction(+ : re, im)
+    for (std::size_t i = 0; i < n; ++i) {
+      re += c_re[i] * bessel[i];
+      im += c_im[i] * bessel[i];
+    }
+    out[q] = {re, im};
   }
   return out;
 }

@@ -1,7 +1,7 @@
 #include "railvib/halfspace/wavenumber_integration.hpp"
 
 #include <fmt/format.h>
-#include <math.h>  // POSIX j0, j1: fast double-precision Bessel functions (glibc)
+#include <math.h>  // POSIX j1 (glibc): the disc's shape factor
 
 #include <algorithm>
 #include <array>
@@ -59,15 +59,6 @@ constexpr int kMaxGaussOrder = 128;
 /// Gauss–Legendre order that integrates P periods of an oscillation times a kernel resolved by
 /// Kronrod-15 to ~1e-12 (measured: 13 nodes for 2 periods, 43 for 16, 72 for 32).
 int oscillation_order(double periods) { return static_cast<int>(std::ceil(2.2 * periods + 12.0)); }
-
-/// J₂(x) = 2 J₁(x)/x − J₀(x), from its series where the recurrence cancels.
-double bessel_j2(double x, double j0x, double j1x) {
-  if (std::abs(x) < 1e-2) {
-    const double x2 = x * x;
-    return x2 / 8.0 * (1.0 - x2 / 12.0);
-  }
-  return 2.0 * j1x / x - j0x;
-}
 
 /// The integrands of the five ring integrals at one wavenumber, before quadrature weights.
 class KernelFunction {
@@ -167,24 +158,30 @@ const std::array<double, kPanelNodes>& kronrod_barycentric_weights() {
 }
 
 /// The integrand inside a converged panel from its 15 Kronrod values: the degree-14
-/// interpolating polynomial in the second barycentric form (Berrut & Trefethen 2004). The
-/// adaptivity has resolved the integrand on the panel to the Kronrod–Gauss estimate, so this
-/// costs ~0.1 µs where an evaluation of the layered kernel costs ~3 µs.
-Kernel interpolate_in_panel(const Panel& p, double k) {
+/// interpolating polynomial in the second barycentric form (Berrut & Trefethen 2004), for the
+/// listed components (the others zero). The adaptivity has resolved the integrand on the panel
+/// to the Kronrod–Gauss estimate, so this costs ~0.1 µs where an evaluation of the layered
+/// kernel costs ~3 µs.
+Kernel interpolate_in_panel(const Panel& p, double k, const std::vector<int>& components) {
   const double t = (k - 0.5 * (p.a + p.b)) / (0.5 * (p.b - p.a));
   const auto& w = kronrod_barycentric_weights();
-  Kernel numerator{};
+  std::array<double, kPanelNodes> c{};
   double denominator = 0.0;
   for (int i = 0; i < kPanelNodes; ++i) {
     const auto ii = static_cast<std::size_t>(i);
     const double ti = i < 7 ? -kKronrodNodes[ii] : kKronrodNodes[static_cast<std::size_t>(14 - i)];
     if (t == ti) return p.values[ii];
-    const double c = w[ii] / (t - ti);
-    denominator += c;
-    for (std::size_t m = 0; m < 5; ++m) numerator[m] += c * p.values[ii][m];
+    c[ii] = w[ii] / (t - ti);
+    denominator += c[ii];
   }
-  for (auto& v : numerator) v /= denominator;
-  return numerator;
+  Kernel out{};
+  for (int m : components) {
+    const auto mm = static_cast<std::size_t>(m);
+    Complex numerator = 0.0;
+    for (std::size_t i = 0; i < kPanelNodes; ++i) numerator += c[i] * p.values[i][mm];
+    out[mm] = numerator / denominator;
+  }
+  return out;
 }
 
 template <class Integrand>
@@ -369,7 +366,7 @@ RingIntegrator::RingIntegrator(const std::vector<SoilLayer>& profile, ComplexFre
   summary_.error_estimate = l1 > 0.0 ? error / l1 : 0.0;
 
   build_receiver_quadrature(panels, options);
-  summary_.nodes = static_cast<int>(nodes_.size());
+  summary_.nodes = static_cast<int>(node_count_);
 }
 
 void RingIntegrator::build_receiver_quadrature(const std::vector<Panel>& panels,
@@ -381,20 +378,47 @@ void RingIntegrator::build_receiver_quadrature(const std::vector<Panel>& panels,
   // kernel; `oversampling` scales P (tests double it). (Gauss nodes up to P = 1, or one
   // Gauss–Legendre rule over runs of wide panels, save under 10 % of the tram superposition's
   // time and move the ring integrals at r_max by 1–7e-7 of the near response: not worth it.)
+  // One sum per component asked for, with its Bessel order; the nodes come out ascending, panel
+  // by panel in order of k.
+  BesselSumTerms terms;
+  auto want = [&](int component, int order) {
+    sum_components_.push_back(component);
+    terms.order.push_back(order);
+  };
+  if (components_.vertical) want(0, 0);
+  if (components_.radial || components_.horizontal) want(1, 1);
+  if (components_.horizontal) {
+    want(2, 0);
+    want(3, 2);
+    want(4, 1);
+  }
+  const std::size_t sums = sum_components_.size();
+  terms.coefficients.resize(sums);
+  auto add = [&](double k, double weight, const Kernel& value) {
+    terms.wavenumber_rad_per_m.push_back(k);
+    for (std::size_t q = 0; q < sums; ++q)
+      terms.coefficients[q].push_back(weight * value[static_cast<std::size_t>(sum_components_[q])]);
+  };
+  std::size_t expected = 0;
+  for (const Panel& p : panels)
+    expected += kPanelNodes + 3 * static_cast<std::size_t>((p.b - p.a) / (kTwoPi / max_distance_m_));
+  terms.wavenumber_rad_per_m.reserve(expected);
+  for (auto& c : terms.coefficients) c.reserve(expected);
+  std::vector<const Panel*> ordered;
+  for (const Panel& p : panels) ordered.push_back(&p);
+  std::sort(ordered.begin(), ordered.end(), [](const Panel* x, const Panel* y) { return x->a < y->a; });
   const double period = kTwoPi / max_distance_m_;
-  for (const Panel& p : panels) {
+  for (const Panel* panel : ordered) {
+    const Panel& p = *panel;
     const double periods = options.oscillation_oversampling * (p.b - p.a) / period;
     if (oscillation_order(periods) <= kPanelNodes) {
       const bool gauss_only = periods < 0.5;
       for (int i = 0; i < kPanelNodes; ++i) {
         const int j = i < 7 ? i : 14 - i;
         if (gauss_only && j % 2 == 0) continue;
-        Node node;
-        node.k = panel_node(p, i);
         const double weight = gauss_only ? 0.5 * (p.b - p.a) * kGaussWeights[static_cast<std::size_t>(j / 2)]
                                          : panel_weight(p, i);
-        for (std::size_t m = 0; m < 5; ++m) node.c[m] = weight * p.values[static_cast<std::size_t>(i)][m];
-        nodes_.push_back(node);
+        add(panel_node(p, i), weight, p.values[static_cast<std::size_t>(i)]);
       }
       continue;
     }
@@ -405,16 +429,13 @@ void RingIntegrator::build_receiver_quadrature(const std::vector<Panel>& panels,
       const double a = p.a + (p.b - p.a) * j / pieces, b = p.a + (p.b - p.a) * (j + 1) / pieces;
       const double centre = 0.5 * (a + b), half = 0.5 * (b - a);
       for (int i = 0; i < order; ++i) {
-        Node node;
-        node.k = centre + half * rule.nodes[static_cast<std::size_t>(i)];
-        const Kernel v = interpolate_in_panel(p, node.k);
-        for (std::size_t m = 0; m < 5; ++m)
-          node.c[m] = half * rule.weights[static_cast<std::size_t>(i)] * v[m];
-        nodes_.push_back(node);
+        const double k = centre + half * rule.nodes[static_cast<std::size_t>(i)];
+        add(k, half * rule.weights[static_cast<std::size_t>(i)], interpolate_in_panel(p, k, sum_components_));
       }
     }
   }
-  std::sort(nodes_.begin(), nodes_.end(), [](const Node& a, const Node& b) { return a.k < b.k; });
+  node_count_ = terms.wavenumber_rad_per_m.size();
+  sums_ = std::make_shared<const PointBesselSums>(std::move(terms));
 }
 
 RingResponse RingIntegrator::static_part(double r) const {
@@ -432,23 +453,10 @@ RingResponse RingIntegrator::static_part(double r) const {
 RingResponse RingIntegrator::at(double r, bool include_static) const {
   RAILVIB_VERIFY(r >= 0.0 && r <= max_distance_m_ * (1.0 + 1e-12),
                  fmt::format("distance {} m outside [0, {}] m", r, max_distance_m_));
-  Complex sums[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
-  const bool need_j1 = components_.radial || components_.horizontal;
-  for (const Node& n : nodes_) {
-    const double x = n.k * r;
-    const double j0x = ::j0(x);
-    sums[0] += n.c[0] * j0x;
-    if (need_j1) {
-      const double j1x = ::j1(x);
-      sums[1] += n.c[1] * j1x;
-      if (components_.horizontal) {
-        sums[2] += n.c[2] * j0x;
-        sums[3] += n.c[3] * bessel_j2(x, j0x, j1x);
-        sums[4] += n.c[4] * j1x;
-      }
-    }
-  }
-  RingResponse ring{sums[0], sums[1], sums[2], sums[3], sums[4]};
+  const std::vector<Complex> sums = sums_->at(r);
+  Complex values[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  for (std::size_t q = 0; q < sum_components_.size(); ++q) values[sum_components_[q]] = sums[q];
+  RingResponse ring{values[0], values[1], values[2], values[3], values[4]};
   add_closed_forms(ring, r, include_static);
   return ring;
 }
@@ -484,29 +492,11 @@ std::vector<RingResponse> RingIntegrator::on_grid(double spacing, std::size_t co
   const double last = count > 0 ? static_cast<double>(count - 1) * spacing : 0.0;
   RAILVIB_VERIFY(last <= max_distance_m_ * (1.0 + 1e-12),
                  fmt::format("distance {} m outside [0, {}] m", last, max_distance_m_));
-  // One sum per component asked for: (component index, Bessel order).
-  std::vector<std::pair<int, int>> wanted;
-  if (components_.vertical) wanted.emplace_back(0, 0);
-  if (components_.radial || components_.horizontal) wanted.emplace_back(1, 1);
-  if (components_.horizontal) {
-    wanted.emplace_back(2, 0);
-    wanted.emplace_back(3, 2);
-    wanted.emplace_back(4, 1);
-  }
-  BesselSumTerms terms;
-  terms.wavenumber_rad_per_m.reserve(nodes_.size());
-  for (const Node& node : nodes_) terms.wavenumber_rad_per_m.push_back(node.k);
-  for (const auto& [component, order] : wanted) {
-    std::vector<Complex> c(nodes_.size());
-    for (std::size_t i = 0; i < nodes_.size(); ++i) c[i] = nodes_[i].c[component];
-    terms.coefficients.push_back(std::move(c));
-    terms.order.push_back(order);
-  }
-  const auto sums = uniform_bessel_sums(terms, spacing, count);
+  const auto sums = uniform_bessel_sums(sums_->terms(), spacing, count);
   std::vector<RingResponse> out(count);
   for (std::size_t j = 0; j < count; ++j) {
     Complex values[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
-    for (std::size_t q = 0; q < wanted.size(); ++q) values[wanted[q].first] = sums[j][q];
+    for (std::size_t q = 0; q < sum_components_.size(); ++q) values[sum_components_[q]] = sums[j][q];
     RingResponse ring{values[0], values[1], values[2], values[3], values[4]};
     add_closed_forms(ring, static_cast<double>(j) * spacing, include_static);
     out[j] = ring;

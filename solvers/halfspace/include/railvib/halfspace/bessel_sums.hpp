@@ -46,4 +46,22 @@ struct BesselSumTerms {
                                                                                  double spacing_m,
                                                                                  std::size_t count);
 
+/// The sums of `terms` at single distances r (the receivers of a disc or point load): the
+/// Bessel functions as in uniform_bessel_sums, the phase of each pair by a vectorised sine and
+/// cosine (Cody–Waite reduction, Taylor polynomials; within 1e-15 for k r < 2^30), the factors
+/// that depend on k alone computed once. `at` is thread-safe.
+class PointBesselSums {
+ public:
+  /// Throws railvib::InvalidInput for terms uniform_bessel_sums would reject.
+  explicit PointBesselSums(BesselSumTerms terms);
+  /// sums[q] = Σ_n coefficients[q][n] J_order[q](k_n r), r >= 0 [m].
+  [[nodiscard]] std::vector<std::complex<double>> at(double distance_m) const;
+  [[nodiscard]] const BesselSumTerms& terms() const { return terms_; }
+
+ private:
+  BesselSumTerms terms_;
+  std::vector<double> inverse_k_, amplitude_k_;
+  std::vector<std::vector<double>> coefficients_re_, coefficients_im_;
+};
+
 }  // namespace railvib::halfspace

@@ -23,9 +23,11 @@
 
 #include <Eigen/Dense>
 #include <complex>
+#include <memory>
 #include <vector>
 
 #include "railvib/common/shared_blocks.hpp"
+#include "railvib/halfspace/bessel_sums.hpp"
 #include "railvib/halfspace/stiffness_matrices.hpp"
 
 namespace railvib::halfspace {
@@ -102,17 +104,15 @@ class RingIntegrator {
   [[nodiscard]] const IntegrationSummary& summary() const { return summary_; }
 
  private:
-  struct Node {
-    double k;
-    std::complex<double> c[5];  ///< weight × kernel × k, with the 1/(2π) and −i factors
-  };
   /// The nodes of the sums over k from the converged panels (see the source for the rules).
   void build_receiver_quadrature(const std::vector<detail::Panel>& panels,
                                  const WavenumberIntegrationOptions& options);
   /// The tail and static terms that `at` adds to the quadrature sums at r.
   void add_closed_forms(RingResponse& ring, double distance_m, bool include_static) const;
 
-  std::vector<Node> nodes_;  ///< ascending in k
+  std::shared_ptr<const PointBesselSums> sums_;  ///< the nodes (ascending k) and the sums asked for
+  std::vector<int> sum_components_;              ///< the component (0 … 4) of each sum
+  std::size_t node_count_ = 0;
   RingComponents components_;
   AxisymmetricShape shape_;
   double disc_radius_m_ = 0.0, max_distance_m_ = 0.0, poisson_ratio_ = 0.0;
