@@ -7,6 +7,7 @@ railvib_add_library(identification
     src/uff58.cpp
     src/track_fit.cpp
     src/track_receptance_model.cpp
+    src/falling_weight_model.cpp
     src/soil_fit.cpp
     src/gradient_probe.cpp
   PUBLIC_LIBS railvib::common railvib::vehicle_track railvib::halfspace Eigen3::Eigen

@@ -29,11 +29,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The disc is replaced by its point-load cubature only when every receiver is at least this many
-/// plate radii away: there the point-load response, smooth over the disc on the scale of the
-/// shortest wavelength and of r, is integrated by the degree-3 rule to ~(k a)⁴/400 (the
-/// disc–cubature difference is measured in soil_fit_test.cpp: 2.5e-5 of the PPV).
-constexpr double kCubatureMinimumDistanceRadii = 5.0;
+using namespace detail;  // NOLINT(google-build-using-namespace): the model's input rules
 
 /// The initial search: the thickness grid spans start × 2^(k/kThicknessSteps), |k| <=
 /// kThicknessSteps (a factor 2 each way in steps of 2^(1/5) = 15 %: the basin of the truth is
@@ -54,138 +50,6 @@ double seconds_since(Clock::time_point start) {
 }
 
 bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
-
-/// The rules of a profile the forward model accepts, all violations joined.
-std::string profile_violations(const std::vector<SoilLayer>& profile) {
-  std::string out;
-  if (profile.empty()) return "profile: no layer (the last layer is the halfspace)\n";
-  for (std::size_t l = 0; l < profile.size(); ++l) {
-    const SoilLayer& s = profile[l];
-    const bool last = l + 1 == profile.size();
-    if (!last && !positive_finite(s.thickness_m)) {
-      out += fmt::format(
-          "profile[{}].thickness_m = {}: a layer above the halfspace needs a finite thickness > 0 m\n", l,
-          s.thickness_m);
-    }
-    if (!positive_finite(s.youngs_modulus_pa)) {
-      out += fmt::format("profile[{}].youngs_modulus_pa = {}: must be > 0 Pa\n", l, s.youngs_modulus_pa);
-    }
-    if (!(s.poisson_ratio >= 0.0 && s.poisson_ratio < 0.5)) {
-      out += fmt::format("profile[{}].poisson_ratio = {}: must be in [0, 0.5)\n", l, s.poisson_ratio);
-    }
-    if (!positive_finite(s.density_kg_per_m3)) {
-      out += fmt::format("profile[{}].density_kg_per_m3 = {}: must be > 0 kg/m³\n", l, s.density_kg_per_m3);
-    }
-    if (!(s.damping_ratio >= 0.0 && s.damping_ratio < 0.5)) {
-      out += fmt::format("profile[{}].damping_ratio = {}: must be in [0, 0.5)\n", l, s.damping_ratio);
-    }
-    if (last && !(s.damping_ratio > 0.0)) {
-      out += fmt::format(
-          "profile[{}].damping_ratio = {}: the halfspace needs damping > 0 (e.g. 0.02) for the wavenumber "
-          "integration\n",
-          l, s.damping_ratio);
-    }
-  }
-  return out;
-}
-
-std::string load_violations(const FallingWeightLoad& load) {
-  std::string out;
-  if (!positive_finite(load.plate_radius_m)) {
-    out += fmt::format("FallingWeightLoad::plate_radius_m = {}: must be > 0 m\n", load.plate_radius_m);
-  }
-  if (load.force_n.empty()) {
-    if (!positive_finite(load.drop_mass_kg)) {
-      out += fmt::format("FallingWeightLoad::drop_mass_kg = {}: must be > 0 kg\n", load.drop_mass_kg);
-    }
-    if (!positive_finite(load.drop_height_m)) {
-      out += fmt::format("FallingWeightLoad::drop_height_m = {}: must be > 0 m\n", load.drop_height_m);
-    }
-    if (!positive_finite(load.contact_stiffness_n_per_m)) {
-      out += fmt::format("FallingWeightLoad::contact_stiffness_n_per_m = {}: must be > 0 N/m\n",
-                         load.contact_stiffness_n_per_m);
-    }
-    if (!positive_finite(load.gravity_m_per_s2)) {
-      out +=
-          fmt::format("FallingWeightLoad::gravity_m_per_s2 = {}: must be > 0 m/s²\n", load.gravity_m_per_s2);
-    }
-  } else {
-    if (!positive_finite(load.dt_s)) {
-      out += fmt::format(
-          "FallingWeightLoad::dt_s = {}: a measured force history needs a sampling interval > 0 s\n",
-          load.dt_s);
-    }
-    if (load.force_n.size() < 3) {
-      out += fmt::format("FallingWeightLoad::force_n has {} samples: a force history needs at least 3\n",
-                         load.force_n.size());
-    }
-    bool finite = true, nonzero = false;
-    for (double f : load.force_n) {
-      finite = finite && std::isfinite(f);
-      nonzero = nonzero || f != 0.0;
-    }
-    if (!finite) out += "FallingWeightLoad::force_n: every sample must be finite\n";
-    if (!nonzero) out += "FallingWeightLoad::force_n: the force history is zero everywhere\n";
-  }
-  return out;
-}
-
-/// How the rows were given, for the messages: as distances_m (one component) or as observations.
-enum class RowNames { distances, observations };
-
-std::string observation_violations(const std::vector<PpvObservation>& observations, RowNames names) {
-  const bool as_distances = names == RowNames::distances;
-  std::string out;
-  if (observations.empty()) {
-    out += as_distances ? "distances_m: empty: at least one distance is needed\n"
-                        : "observations: empty: at least one PPV observation is needed\n";
-  }
-  for (std::size_t i = 0; i < observations.size(); ++i) {
-    const double d = observations[i].distance_m;
-    if (!positive_finite(d)) {
-      out +=
-          fmt::format("{}[{}]{} = {}: every distance must be a finite number > 0 m\n",
-                      as_distances ? "distances_m" : "observations", i, as_distances ? "" : ".distance_m", d);
-    }
-  }
-  return out;
-}
-
-std::string model_option_violations(const PpvModelOptions& o) {
-  std::string out;
-  if (!(o.band_limit_hz >= 0.0 && std::isfinite(o.band_limit_hz))) {
-    out +=
-        fmt::format("PpvModelOptions::band_limit_hz = {}: must be >= 0 Hz (0: automatic)\n", o.band_limit_hz);
-  }
-  if (!(o.band_energy_fraction > 0.0 && o.band_energy_fraction <= 0.1)) {
-    out += fmt::format("PpvModelOptions::band_energy_fraction = {}: must be in (0, 0.1]\n",
-                       o.band_energy_fraction);
-  }
-  if (o.samples_per_pulse < 20) {
-    out += fmt::format("PpvModelOptions::samples_per_pulse = {}: must be >= 20\n", o.samples_per_pulse);
-  }
-  return out;
-}
-
-void throw_if(const std::string& violations, const std::string& where) {
-  if (!violations.empty()) {
-    std::string text = violations;
-    if (text.back() == '\n') text.pop_back();
-    throw InvalidInput(where + ": " + text);
-  }
-}
-
-/// The largest of the non-negative samples q, refined by the parabola through it and its two
-/// neighbours (exact for a quadratic peak; q_max itself when the peak is at an end).
-double refined_peak(const std::vector<double>& q) {
-  const auto it = std::max_element(q.begin(), q.end());
-  const auto i = static_cast<std::size_t>(it - q.begin());
-  if (i == 0 || i + 1 >= q.size()) return *it;
-  const double a = q[i - 1], b = q[i], c = q[i + 1];
-  const double curvature = a - 2.0 * b + c;
-  if (!(curvature < 0.0)) return b;
-  return b - (c - a) * (c - a) / (8.0 * curvature);
-}
 
 /// The regularised upper incomplete gamma function Q(a, x) = Γ(a, x)/Γ(a) (series below
 /// x < a + 1, Lentz's continued fraction above; Numerical Recipes §6.2), for a χ² tail
@@ -229,13 +93,19 @@ double parameter_value(const std::vector<SoilLayer>& profile, SoilParameter p) {
       return profile.front().thickness_m;
     case SoilParameter::halfspace_youngs_modulus:
       return profile.back().youngs_modulus_pa;
-    case SoilParameter::damping_ratio:
+    case SoilParameter::damping_factor:
+      return 1.0;  // relative to the start profile, whose ratios it scales
+    case SoilParameter::top_damping_ratio:
+      return profile.front().damping_ratio;
+    case SoilParameter::halfspace_damping_ratio:
       return profile.back().damping_ratio;
     default:
       throw NotImplemented("SoilParameter " + std::to_string(static_cast<int>(p)));
   }
 }
 
+/// Sets a parameter in `profile`, a copy of the start profile (the damping factor scales its
+/// ratios).
 void set_parameter(std::vector<SoilLayer>& profile, SoilParameter p, double value) {
   switch (p) {
     case SoilParameter::top_youngs_modulus:
@@ -247,22 +117,41 @@ void set_parameter(std::vector<SoilLayer>& profile, SoilParameter p, double valu
     case SoilParameter::halfspace_youngs_modulus:
       profile.back().youngs_modulus_pa = value;
       return;
-    case SoilParameter::damping_ratio:
-      for (SoilLayer& s : profile) s.damping_ratio = value;
+    case SoilParameter::damping_factor:
+      for (SoilLayer& s : profile) s.damping_ratio *= value;
+      return;
+    case SoilParameter::top_damping_ratio:
+      profile.front().damping_ratio = value;
+      return;
+    case SoilParameter::halfspace_damping_ratio:
+      profile.back().damping_ratio = value;
       return;
     default:
       throw NotImplemented("SoilParameter " + std::to_string(static_cast<int>(p)));
   }
 }
 
-std::pair<double, double> parameter_bounds(const SoilFitOptions& o, SoilParameter p) {
+/// The bounds of a parameter [SI]; a damping factor's keep every layer's ratio of the start
+/// profile within the ratio bounds (the layers with β = 0 stay at 0).
+std::pair<double, double> parameter_bounds(const SoilFitOptions& o, SoilParameter p,
+                                           const std::vector<SoilLayer>& start) {
   switch (p) {
     case SoilParameter::top_youngs_modulus:
     case SoilParameter::halfspace_youngs_modulus:
       return {o.min_youngs_modulus_pa, o.max_youngs_modulus_pa};
     case SoilParameter::top_thickness:
       return {o.min_thickness_m, o.max_thickness_m};
-    case SoilParameter::damping_ratio:
+    case SoilParameter::damping_factor: {
+      double lo = 0.0, hi = INFINITY;
+      for (const SoilLayer& s : start) {
+        if (!(s.damping_ratio > 0.0)) continue;
+        lo = std::max(lo, o.min_damping_ratio / s.damping_ratio);
+        hi = std::min(hi, o.max_damping_ratio / s.damping_ratio);
+      }
+      return {lo, hi};
+    }
+    case SoilParameter::top_damping_ratio:
+    case SoilParameter::halfspace_damping_ratio:
       return {o.min_damping_ratio, o.max_damping_ratio};
     default:
       throw NotImplemented("SoilParameter " + std::to_string(static_cast<int>(p)));
@@ -288,7 +177,7 @@ class PpvResiduals final : public ceres::CostFunction {
         scale_(options.noise_sigma_ln > 0.0 ? 1.0 / options.noise_sigma_ln : 1.0),
         steps_(options.parameters.size(), options.derivative_step_ln) {
     for (double v : ppv_m_per_s) log_measured_.push_back(std::log(v));
-    if (model_.band_limit_hz == 0.0) model_.band_limit_hz = ppv_band_limit_hz(load_, model_);
+    RAILVIB_VERIFY(model_.band_limit_hz > 0.0, "the fit's model needs its band fixed");
     set_num_residuals(static_cast<int>(observations_.size()));
     mutable_parameter_block_sizes()->push_back(static_cast<int>(parameters_.size()));
   }
@@ -350,6 +239,14 @@ class PpvResiduals final : public ceres::CostFunction {
   [[nodiscard]] double evaluation_time_s() const { return evaluation_time_s_; }
   [[nodiscard]] const std::string& last_failure() const { return last_failure_; }
   [[nodiscard]] const std::vector<SoilParameter>& parameters() const { return parameters_; }
+  [[nodiscard]] const std::vector<SoilLayer>& start_profile() const { return profile_; }
+  /// The band of the model [Hz]; a raise forgets the cached points.
+  [[nodiscard]] double band_limit_hz() const { return model_.band_limit_hz; }
+  void set_band_limit_hz(double band_limit_hz) {
+    model_.band_limit_hz = band_limit_hz;
+    last_x_.resize(0);
+    jacobian_x_.resize(0);
+  }
 
   /// Sets the central-difference step of each x_j (forgets the cached Jacobian).
   void set_steps(std::vector<double> steps) {
@@ -402,7 +299,7 @@ struct LmProblem {
     problem = std::make_unique<ceres::Problem>(problem_options);
     problem->AddResidualBlock(&f, nullptr, x.data());
     for (std::size_t j = 0; j < x.size(); ++j) {
-      const auto [lo, hi] = parameter_bounds(options, f.parameters()[j]);
+      const auto [lo, hi] = parameter_bounds(options, f.parameters()[j], f.start_profile());
       problem->SetParameterLowerBound(x.data(), static_cast<int>(j), std::log(lo));
       problem->SetParameterUpperBound(x.data(), static_cast<int>(j), std::log(hi));
     }
@@ -440,7 +337,7 @@ Eigen::VectorXd searched_start(PpvResiduals& f, const Eigen::VectorXd& x, const 
   const auto l = static_cast<Eigen::Index>(level - p.begin());
   const auto clamp_to_bounds = [&](Eigen::VectorXd& y) {
     for (std::size_t j = 0; j < p.size(); ++j) {
-      const auto [lo, hi] = parameter_bounds(options, p[j]);
+      const auto [lo, hi] = parameter_bounds(options, p[j], f.start_profile());
       y[static_cast<Eigen::Index>(j)] =
           std::clamp(y[static_cast<Eigen::Index>(j)], std::log(lo), std::log(hi));
     }
@@ -505,7 +402,9 @@ Eigen::VectorXd searched_start(PpvResiduals& f, const Eigen::VectorXd& x, const 
       case SoilParameter::halfspace_youngs_modulus:
         for (int k = -2; k <= 2; ++k) factors.push_back(std::exp2(k / 2.0));
         break;
-      case SoilParameter::damping_ratio:
+      case SoilParameter::damping_factor:
+      case SoilParameter::top_damping_ratio:
+      case SoilParameter::halfspace_damping_ratio:
         factors = {0.5, 1.0, 2.0};
         break;
       default:
@@ -625,18 +524,7 @@ std::string fit_violations(const std::vector<SoilLayer>& start, const FallingWei
   if (!start.empty() && profile_violations(start).empty()) {
     for (SoilParameter p : options.parameters) {
       const double v = parameter_value(start, p);
-      const auto [lo, hi] = parameter_bounds(options, p);
-      if (p == SoilParameter::damping_ratio) {
-        for (std::size_t l = 0; l < start.size(); ++l) {
-          if (start[l].damping_ratio != v) {
-            out += fmt::format(
-                "start profile[{}].damping_ratio = {} differs from the halfspace's {}: the fitted damping "
-                "ratio "
-                "is one value for every layer\n",
-                l, start[l].damping_ratio, v);
-          }
-        }
-      }
+      const auto [lo, hi] = parameter_bounds(options, p, start);
       if (!(v >= lo && v <= hi)) {
         out += fmt::format("start value of {} = {}: outside the bounds [{}, {}] of SoilFitOptions\n",
                            parameter_name(p), v, lo, hi);
@@ -648,209 +536,6 @@ std::string fit_violations(const std::vector<SoilLayer>& start, const FallingWei
 
 }  // namespace
 
-double impact_speed_m_per_s(const FallingWeightLoad& load) {
-  return std::sqrt(2.0 * load.gravity_m_per_s2 * load.drop_height_m);
-}
-
-double pulse_duration_s(const FallingWeightLoad& load) {
-  return std::numbers::pi * std::sqrt(load.drop_mass_kg / load.contact_stiffness_n_per_m);
-}
-
-ForceHistory drop_force_history(const FallingWeightLoad& load, int samples_per_pulse) {
-  throw_if(load_violations(load), "drop_force_history");
-  if (samples_per_pulse < 2) {
-    throw InvalidInput(
-        fmt::format("drop_force_history: samples_per_pulse = {}: must be >= 2", samples_per_pulse));
-  }
-  if (!load.force_n.empty()) return {"measured", load.dt_s, load.force_n};
-  const double omega = std::sqrt(load.contact_stiffness_n_per_m / load.drop_mass_kg);
-  const double peak = load.drop_mass_kg * impact_speed_m_per_s(load) * omega;
-  const double duration = std::numbers::pi / omega;
-  ForceHistory f;
-  f.source = "modelled drop";
-  f.dt_s = duration / samples_per_pulse;
-  for (int i = 0; i <= samples_per_pulse; ++i) {
-    f.force_n.push_back(i == samples_per_pulse ? 0.0 : peak * std::sin(omega * i * f.dt_s));
-  }
-  return f;
-}
-
-PpvComponent ppv_component(char code) {
-  switch (code) {
-    case 'z':
-    case 'Z':
-      return PpvComponent::vertical;
-    case 'x':
-    case 'X':
-      return PpvComponent::radial;
-    case 'v':
-    case 'V':
-    case 's':
-    case 'S':
-      return PpvComponent::vector_sum;
-    default:
-      throw InvalidInput(
-          fmt::format("PPV component '{}': must be 'z' (vertical), 'x' (radial, along the line of receivers) "
-                      "or 'v' (vector "
-                      "sum); 'y' is zero on the axis of the drop",
-                      code));
-  }
-}
-
-char ppv_component_code(PpvComponent component) {
-  switch (component) {
-    case PpvComponent::vertical:
-      return 'z';
-    case PpvComponent::radial:
-      return 'x';
-    case PpvComponent::vector_sum:
-      return 'v';
-    default:
-      throw NotImplemented("PpvComponent " + std::to_string(static_cast<int>(component)));
-  }
-}
-
-std::vector<PpvObservation> ppv_observations(const std::vector<double>& distances_m, PpvComponent component) {
-  std::vector<PpvObservation> out;
-  out.reserve(distances_m.size());
-  for (double d : distances_m) out.push_back({d, component});
-  return out;
-}
-
-double ppv_band_limit_hz(const FallingWeightLoad& load, const PpvModelOptions& options) {
-  throw_if(load_violations(load) + model_option_violations(options), "ppv_band_limit_hz");
-  if (options.band_limit_hz > 0.0) return options.band_limit_hz;
-  const ForceHistory f = drop_force_history(load, options.samples_per_pulse);
-  const double nyquist = 0.5 / f.dt_s;
-  // Zero-padded to at least 1 s and 16 record lengths: a fine frequency grid for the cumulative
-  // energy.
-  const double record_s = static_cast<double>(f.force_n.size()) * f.dt_s;
-  const auto padded = static_cast<std::size_t>(std::ceil(std::max(1.0, 16.0 * record_s) / f.dt_s));
-  const Spectrum s = real_fourier_transform(f.force_n, f.dt_s, std::max(padded, f.force_n.size()));
-  double total = 0.0;
-  for (const auto& v : s.value) total += std::norm(v);
-  // The synthesis tapers the top 20 % of its band (site_response.hpp): the energy criterion is
-  // applied at the start of the taper, 0.8 f_B.
-  double above = total, f_energy = s.frequency_hz.back();
-  for (std::size_t k = 0; k < s.value.size(); ++k) {
-    above -= std::norm(s.value[k]);
-    if (above <= options.band_energy_fraction * total) {
-      f_energy = s.frequency_hz[k];
-      break;
-    }
-  }
-  const double band = 10.0 * std::ceil(f_energy / 0.8 / 10.0);
-  return std::min(band, nyquist);
-}
-
-std::vector<double> falling_weight_ppv(const std::vector<SoilLayer>& profile, const FallingWeightLoad& load,
-                                       const std::vector<PpvObservation>& observations,
-                                       const PpvModelOptions& options) {
-  throw_if(profile_violations(profile) + load_violations(load) +
-               observation_violations(observations, RowNames::observations) +
-               model_option_violations(options),
-           "falling_weight_ppv");
-  // One receiver per distinct distance, whatever the components observed there.
-  std::vector<double> distances_m;
-  distances_m.reserve(observations.size());
-  for (const PpvObservation& o : observations) distances_m.push_back(o.distance_m);
-  std::sort(distances_m.begin(), distances_m.end());
-  distances_m.erase(std::unique(distances_m.begin(), distances_m.end()), distances_m.end());
-  const ForceHistory force = drop_force_history(load, options.samples_per_pulse);
-  const double band = ppv_band_limit_hz(load, options);
-  halfspace::VerticalLoads loads;
-  loads.start = halfspace::VerticalLoads::Start::from_rest;
-  loads.dt_s = force.dt_s;
-  const double nearest = distances_m.front();
-  if (options.disc_by_cubature && nearest >= kCubatureMinimumDistanceRadii * load.plate_radius_m) {
-    // The disc as point loads: Stroud's degree-3 rule S2:3-1 on the disc, four points at radius
-    // a/√2 with weight 1/4 each, here at (±a/2, ±a/2). The receivers are on the x axis, so the
-    // points at ±y give them the same v_x and v_z (their v_y cancel): each pair is one point of
-    // weight 1/2 at +y, and the y component is not used. The two share one point-load wavenumber
-    // integral per frequency; the Bessel functions of the 2 × m offsets dominate the cost.
-    loads.footprint.shape = halfspace::SurfaceLoad::Shape::point;
-    const double half = 0.5 * load.plate_radius_m;
-    const std::pair<Eigen::Vector2d, double> rule[] = {{{half, half}, 0.5}, {{-half, half}, 0.5}};
-    for (const auto& [centre, weight] : rule) {
-      loads.centres_m.push_back(centre);
-      loads.forces_n.push_back(force.force_n);
-      for (double& f : loads.forces_n.back()) f *= weight;
-    }
-  } else {
-    loads.footprint.shape = halfspace::SurfaceLoad::Shape::disc;
-    loads.footprint.radius_m = load.plate_radius_m;
-    loads.centres_m = {Eigen::Vector2d::Zero()};
-    loads.forces_n = {force.force_n};
-  }
-  std::vector<Receiver> receivers;
-  for (std::size_t i = 0; i < distances_m.size(); ++i) {
-    receivers.push_back({fmt::format("r{}", i), distances_m[i], 0.0, 0.0});
-  }
-  const halfspace::ReceiverVelocities v =
-      halfspace::receiver_velocities(profile, loads, receivers, band, options.integration);
-  // Each observation takes the peak of its component from the histories of its distance.
-  std::vector<double> ppv, q;
-  ppv.reserve(observations.size());
-  for (const PpvObservation& o : observations) {
-    const auto receiver = static_cast<std::size_t>(
-        std::lower_bound(distances_m.begin(), distances_m.end(), o.distance_m) - distances_m.begin());
-    const auto& history = v.velocity_m_per_s.at(receiver);
-    const auto& vx = history[0];
-    const auto& vz = history[2];
-    q.resize(vz.size());
-    for (std::size_t i = 0; i < q.size(); ++i) {
-      switch (o.component) {
-        case PpvComponent::vertical:
-          q[i] = std::abs(vz[i]);
-          break;
-        case PpvComponent::radial:
-          q[i] = std::abs(vx[i]);
-          break;
-        case PpvComponent::vector_sum:
-          q[i] = std::sqrt(vx[i] * vx[i] + vz[i] * vz[i]);  // v_y = 0 on the x axis
-          break;
-        default:
-          throw NotImplemented("PpvComponent " + std::to_string(static_cast<int>(o.component)));
-      }
-    }
-    ppv.push_back(refined_peak(q));
-  }
-  return ppv;
-}
-
-std::vector<double> falling_weight_ppv(const std::vector<SoilLayer>& profile, const FallingWeightLoad& load,
-                                       const std::vector<double>& distances_m,
-                                       const PpvModelOptions& options) {
-  throw_if(profile_violations(profile) + load_violations(load) +
-               observation_violations(ppv_observations(distances_m, options.component), RowNames::distances) +
-               model_option_violations(options),
-           "falling_weight_ppv");
-  return falling_weight_ppv(profile, load, ppv_observations(distances_m, options.component), options);
-}
-
-std::vector<double> synthetic_ppv(const std::vector<SoilLayer>& truth, const FallingWeightLoad& load,
-                                  const std::vector<double>& distances_m, double noise, unsigned seed,
-                                  const PpvModelOptions& options) {
-  throw_if(observation_violations(ppv_observations(distances_m, options.component), RowNames::distances),
-           "synthetic_ppv");
-  return synthetic_ppv(truth, load, ppv_observations(distances_m, options.component), noise, seed, options);
-}
-
-std::vector<double> synthetic_ppv(const std::vector<SoilLayer>& truth, const FallingWeightLoad& load,
-                                  const std::vector<PpvObservation>& observations, double noise,
-                                  unsigned seed, const PpvModelOptions& options) {
-  if (!(noise >= 0.0 && std::isfinite(noise))) {
-    throw InvalidInput(
-        fmt::format("synthetic_ppv: noise = {}: σ of ln PPV must be a finite number >= 0", noise));
-  }
-  std::vector<double> ppv = falling_weight_ppv(truth, load, observations, options);
-  if (noise == 0.0) return ppv;
-  std::mt19937 generator(seed);
-  std::normal_distribution<double> normal(0.0, noise);
-  for (double& v : ppv) v *= std::exp(normal(generator));
-  return ppv;
-}
-
 std::string parameter_name(SoilParameter parameter) {
   switch (parameter) {
     case SoilParameter::top_youngs_modulus:
@@ -859,8 +544,12 @@ std::string parameter_name(SoilParameter parameter) {
       return "top_thickness_m";
     case SoilParameter::halfspace_youngs_modulus:
       return "halfspace_youngs_modulus_pa";
-    case SoilParameter::damping_ratio:
-      return "damping_ratio";
+    case SoilParameter::damping_factor:
+      return "damping_factor";
+    case SoilParameter::top_damping_ratio:
+      return "top_damping_ratio";
+    case SoilParameter::halfspace_damping_ratio:
+      return "halfspace_damping_ratio";
     default:
       throw NotImplemented("SoilParameter " + std::to_string(static_cast<int>(parameter)));
   }
@@ -876,6 +565,16 @@ std::string SoilFitOptions::validate() const {
                            parameter_name(parameters[i]));
       }
     }
+  }
+  const bool factor =
+      std::find(parameters.begin(), parameters.end(), SoilParameter::damping_factor) != parameters.end();
+  const bool per_layer = std::any_of(parameters.begin(), parameters.end(), [](SoilParameter p) {
+    return p == SoilParameter::top_damping_ratio || p == SoilParameter::halfspace_damping_ratio;
+  });
+  if (factor && per_layer) {
+    out +=
+        "SoilFitOptions::parameters: damping_factor with a layer's damping ratio: fit one factor on every "
+        "layer or the layers' ratios, not both\n";
   }
   if (!(noise_sigma_ln >= 0.0 && std::isfinite(noise_sigma_ln))) {
     out += fmt::format("SoilFitOptions::noise_sigma_ln = {}: must be >= 0 (0: unknown)\n", noise_sigma_ln);
@@ -983,7 +682,19 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
     x[j] = std::log(result.initial[j]);
   }
 
-  PpvResiduals cost_function(start, load, observations, ppv_m_per_s, options);
+  // The model's band for the whole fit: fixed by the options, or the one it converges at for the
+  // start profile.
+  SoilFitOptions fit_options = options;
+  result.record_band_hz = record_band_hz(load, options.model);
+  result.band_automatic = !(options.model.band_limit_hz > 0.0);
+  if (result.band_automatic) {
+    const PpvBand band = falling_weight_band(start, load, observations, options.model);
+    fit_options.model.band_limit_hz = band.band_limit_hz;
+    result.band_converged = band.converged;
+    for (const PpvBandStep& step : band.sequence) result.band_sequence_hz.push_back(step.band_limit_hz);
+  }
+  result.band_limit_hz = fit_options.model.band_limit_hz;
+  PpvResiduals cost_function(start, load, observations, ppv_m_per_s, fit_options);
   PpvResiduals* residuals = &cost_function;
   const Eigen::VectorXd x_start = Eigen::Map<const Eigen::VectorXd>(x.data(), ni);
   const Eigen::VectorXd r_start = residuals->residuals_at(x_start);
@@ -999,6 +710,21 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
   const ceres::Solver::Options solver = solver_options(options, options.max_iterations);
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
+  // The band at the fitted profile: one raise must move no PPV by the tolerance or more, or the
+  // fit goes on once at the raised band from where it stopped.
+  const double raised = 1.5 * result.band_limit_hz;
+  if (result.band_automatic && raised <= result.record_band_hz * (1.0 + 1e-12)) {
+    const Eigen::VectorXd x_fitted = Eigen::Map<const Eigen::VectorXd>(x.data(), ni);
+    const auto steps = falling_weight_ppv_at_bands(residuals->profile_at(x_fitted), load, observations,
+                                                   {result.band_limit_hz, raised}, options.model);
+    result.band_check_change = steps.back().largest_change;
+    if (!(result.band_check_change < options.model.band_ppv_tolerance)) {
+      result.band_raised = true;
+      result.band_limit_hz = raised;
+      residuals->set_band_limit_hz(raised);
+      ceres::Solve(solver, &problem, &summary);
+    }
+  }
 
   result.cost = summary.final_cost;
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
@@ -1125,7 +851,7 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
     }
   }
   for (std::size_t j = 0; j < n; ++j) {
-    const auto [lo, hi] = parameter_bounds(options, options.parameters[j]);
+    const auto [lo, hi] = parameter_bounds(options, options.parameters[j], start);
     if (std::abs(x[j] - std::log(lo)) < 1e-6 || std::abs(x[j] - std::log(hi)) < 1e-6) {
       result.identifiable[j] = false;
       reasons.push_back(
@@ -1185,7 +911,10 @@ SoilJacobianCheck check_soil_jacobian(const std::vector<SoilLayer>& profile, con
                                       double relative_precision) {
   throw_if(fit_violations(profile, load, observations, ppv_m_per_s, options, RowNames::observations),
            "check_soil_jacobian");
-  const PpvResiduals residuals(profile, load, observations, ppv_m_per_s, options);
+  SoilFitOptions fixed = options;  // the band the fit would use at this profile
+  if (!(fixed.model.band_limit_hz > 0.0))
+    fixed.model.band_limit_hz = falling_weight_band(profile, load, observations, options.model).band_limit_hz;
+  const PpvResiduals residuals(profile, load, observations, ppv_m_per_s, fixed);
   std::vector<double> x;
   for (SoilParameter p : options.parameters) x.push_back(std::log(parameter_value(profile, p)));
   // Ridders' extrapolation from steps of 0.1 % of |x| (x = ln p: 0.02 for a modulus, 1e-3 for

@@ -121,20 +121,36 @@ TEST(CalibrationPipeline, BadMeasurementsExitTwoAndLeaveTheEarlierResultIntact) 
   EXPECT_EQ(read_text(cal), before);
 }
 
+/// The shipped case with every layer's damping ratio `ratio` (a falling-weight site at small
+/// strain; the shipped 0.0003 is the paper's FE value, under which the model's band does not
+/// converge below the record's, 2 kHz, and a fit takes minutes).
+std::string with_soil_damping(std::string text, const std::string& ratio) {
+  const std::string key = "damping_ratio = 0.0003";
+  int replaced = 0;
+  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at)) {
+    text.replace(at, key.size(), "damping_ratio = " + ratio);
+    ++replaced;
+  }
+  EXPECT_EQ(replaced, 2) << "the two soil layers' damping ratios";
+  return text;
+}
+
 TEST(CalibrationPipeline, SoilFromSyntheticFallingWeightPpv) {
   const fs::path dir = test::temporary_folder("cli_calibrate_soil");
-  // Truth: the shipped layered site; the vertical and the radial PPV at 7 distances (a triaxial
-  // geophone at each) with 5 % noise on each, fitted jointly.
+  // Truth: the shipped layered site with β = 0.03; the vertical and the radial PPV at 7 distances
+  // (a triaxial geophone at each) with 5 % noise on each, made by the independent reference
+  // (broadband, to the record's band), fitted jointly by the converged model.
+  write_text(dir / "truth.toml", with_soil_damping(shipped_case(), "0.03"));
   const RunResult synth =
-      run("synthesize soil " + quoted(test::default_case_path()) + " --seed 2 --out " + quoted(dir / "data"),
-          dir);
+      run("synthesize soil " + quoted(dir / "truth.toml") + " --seed 2 --out " + quoted(dir / "data"), dir);
   ASSERT_EQ(synth.exit_code, kSuccess) << synth.err;
   const std::string ppv_text = read_text(dir / "data" / "ppv.csv");
   EXPECT_THAT(ppv_text, AllOf(HasSubstr("SYNTHETIC"), HasSubstr("distance_m,ppv_m_per_s,component"),
                               HasSubstr(",z\n"), HasSubstr(",x\n")));
-  EXPECT_THAT(read_text(dir / "data" / "README.md"), HasSubstr("Draw order"));
+  EXPECT_THAT(read_text(dir / "data" / "README.md"),
+              AllOf(HasSubstr("Draw order"), HasSubstr("independent reference"), HasSubstr("2000.55 Hz")));
   // The start: the top layer 40 % stiffer and 30 % thicker, the halfspace 30 % softer.
-  std::string start = shipped_case();
+  std::string start = read_text(dir / "truth.toml");
   start = with_key(start, "thickness_m", "3.25");
   start = with_key(start, "youngs_modulus_pa", "168e6");  // the first layer's line
   const std::string halfspace = "youngs_modulus_pa = 704e6";
@@ -158,9 +174,16 @@ TEST(CalibrationPipeline, SoilFromSyntheticFallingWeightPpv) {
   EXPECT_NEAR(layers[1].youngs_modulus_pa / 704e6, 1.0, 0.10);
   EXPECT_THAT(text, HasSubstr("[calibration.soil]"));
   EXPECT_THAT(text, HasSubstr("component = \"z+x\""));
+  EXPECT_THAT(text,
+              AllOf(HasSubstr("band_limit_hz = "), HasSubstr("band = \"converged at the start profile")));
   EXPECT_EQ(run("check " + quoted(cal), dir).exit_code, kSuccess);
   const auto fit = nlohmann::json::parse(read_text(dir / "fit.json"));
   EXPECT_EQ(fit["kind"], "soil");
+  // The band: converged above the 25 ms pulse's f_0 (100 Hz), below the record's (2000.55 Hz).
+  EXPECT_GT(fit["band_limit_hz"].get<double>(), 300.0);
+  EXPECT_LT(fit["band_limit_hz"].get<double>(), 2000.0);
+  EXPECT_LT(fit["band_check_change"].get<double>(), 0.015);
+  EXPECT_EQ(fit["band"], "converged at the start profile (record's band 2000.55 Hz)");
   const auto& curves = fit["curves"];
   ASSERT_EQ(curves["distance_m"].size(), 14u);
   ASSERT_EQ(curves["component"].size(), 14u);
@@ -169,6 +192,21 @@ TEST(CalibrationPipeline, SoilFromSyntheticFallingWeightPpv) {
     EXPECT_EQ(curves["component"][i], i < 7 ? "z" : "x") << "point " << i;
     EXPECT_EQ(curves["distance_m"][i], curves["distance_m"][i % 7]) << "point " << i;
   }
+
+  // The band's options: bad values exit 2 naming the option and the rule, and leave the
+  // calibrated case intact.
+  const std::string fit_cmd = "calibrate soil " + quoted(dir / "start.toml") + " --ppv " +
+                              quoted(dir / "data" / "ppv.csv") + " --out " + quoted(cal);
+  for (const auto& [options, rule] : std::vector<std::pair<std::string, std::string>>{
+           {" --lowpass-hz -5", "--lowpass-hz = -5: must be a frequency >= 0 Hz"},
+           {" --band-hz -1", "--band-hz = -1: must be a frequency >= 0 Hz"},
+           {" --lowpass-hz 100 --highpass-hz 200", "--highpass-hz = 200: must be below --lowpass-hz = 100"},
+           {" --fit-damping both", "--fit-damping = \"both\""}}) {
+    const RunResult bad = run(fit_cmd + options, dir);
+    EXPECT_EQ(bad.exit_code, kBadInput) << options << ": " << bad.err;
+    EXPECT_THAT(bad.err, HasSubstr(rule)) << options;
+  }
+  EXPECT_EQ(read_text(cal), text);
 
   // Bad mixed-component files exit 2 naming the line, and leave the calibrated case intact.
   const std::string before = text;

@@ -9,7 +9,7 @@ railvib_add_test(identification_track_tests
   LABELS accuracy
   TIMEOUT 600)
 railvib_add_test(identification_soil_tests
-  SOURCES soil_fit_test.cpp
+  SOURCES soil_fit_test.cpp soil_broadband_test.cpp
   LIBS railvib::identification railvib::halfspace railvib::common
   LABELS accuracy
   TIMEOUT 600)

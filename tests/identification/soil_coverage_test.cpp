@@ -1,8 +1,12 @@
 // Coverage of the ±2σ intervals of the falling-weight soil calibration (identification/soil_fit.hpp)
-// over 20 seeded noise draws, from the vertical PPV alone and from the vertical and the radial PPV
-// together (slow: 40 fits of 10–60 s each).
+// over 20 seeded noise draws (slow: minutes each):
+//   1. SoilFitCoverage.TwoSigmaIntervals…: the fit's mechanics at soil_fit_test.cpp's fixed band
+//      of 100 Hz, data of the same model, from the vertical PPV alone and from the vertical and
+//      the radial PPV together;
+//   2. SoilFitCoverage.BroadbandData…: the broadband fit (the converged band) of data of the
+//      independent reference, soil_broadband_test.cpp's sites and measurement.
 //
-// The site, the drop, the distances, the start and the noise are those of soil_fit_test.cpp: the
+// 1. The site, the drop, the distances, the start and the noise are those of soil_fit_test.cpp: the
 // paper's layered soil (h₁ = 2.5 m, E₁ = 120 MPa over E₂ = 704 MPa, β = 0.02), PPV at 2, 4, 7, 11,
 // 16, 22 and 30 m with multiplicative log-normal noise of σ = 0.05 in ln PPV, seeds 1–20, a start
 // 40 % off in every parameter. Per seed, two fits: "z" of the 7 vertical values, "z+x" of those
@@ -35,6 +39,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -70,6 +75,7 @@ TEST(SoilFitCoverage, TwoSigmaIntervalsContainTheTruthInAtLeast17Of20Draws) {
   start[1].youngs_modulus_pa *= 0.6;
   SoilFitOptions options;
   options.noise_sigma_ln = kNoise;
+  options.model.band_limit_hz = 100.0;
   std::vector<PpvObservation> vertical = ppv_observations(distances_m, PpvComponent::vertical);
   std::vector<PpvObservation> both = vertical;
   for (const PpvObservation& o : ppv_observations(distances_m, PpvComponent::radial)) both.push_back(o);
@@ -83,7 +89,8 @@ TEST(SoilFitCoverage, TwoSigmaIntervalsContainTheTruthInAtLeast17Of20Draws) {
       "E1, h1, E2\n");
   for (int seed = 1; seed <= kDraws; ++seed) {
     // The vertical draws first: the z fit's data are the first rows of the z+x fit's.
-    const auto data_both = synthetic_ppv(paper_site(), load, both, kNoise, static_cast<unsigned>(seed));
+    const auto data_both =
+        synthetic_ppv(paper_site(), load, both, kNoise, static_cast<unsigned>(seed), options.model);
     for (int variant = 0; variant < 2; ++variant) {
       const std::vector<PpvObservation>& o = *rows[variant];
       const std::vector<double> data(data_both.begin(),
@@ -141,6 +148,81 @@ TEST(SoilFitCoverage, TwoSigmaIntervalsContainTheTruthInAtLeast17Of20Draws) {
     }
   }
   EXPECT_GE(tally[1].accurate, kMinimumAccurateBoth) << "z+x: all three criteria";
+}
+
+/// One broadband site of soil_broadband_test.cpp.
+struct BroadbandSite {
+  const char* name;
+  std::vector<SoilLayer> truth;
+};
+
+TEST(SoilFitCoverage, BroadbandDataOfTheReferenceTwoSigmaIntervalsContainTheTruthInAtLeast17Of20Draws) {
+  // 2. The measurement of soil_broadband_test.cpp (15 ms pulse, 0.15 m plate, the vertical PPV at
+  // 2, 3, 4.5, 6.5, 9.5, 14, 20, 30 m), its data by reference_falling_weight_ppv with 5 % noise,
+  // seeds 1–20, the fit started 30 % off (E₁ × 1.3, h₁ × 0.7, E₂ × 1.3) and not told σ; the
+  // coverage of σ known (σ rescaled by 0.05/s, the same fit) asserted at ≥ 17 of 20 (the issue's
+  // criterion), of σ estimated (t with m − n = 5: P(|t₅| ≤ 2) = 0.898) at ≥ 14 (P(≤ 13) = 0.27 %
+  // for a correct linearisation), and the 5/10/10 % bounds at ≥ 17. Two sites: A, the paper's
+  // site with β = 0.03, and B, with β = 0.05 in the layer over 0.01 in the halfspace.
+  // Measured (2026-12-22): NOT MET. Site A: bounds 13 of 20, ±2σ with σ known E₁ 17, h₁ 14,
+  // E₂ 17, with σ estimated 14, 13, 15; site B: 16; 18, 14, 16; 15, 14, 14; 24–78 s per fit. Most
+  // misses are the initial search's: in A seeds 6, 10, 13 and B seed 18 the fit ends in a second
+  // basin of the h₁–E₂ valley where a fit started at the truth finds a lower cost (docs/theory.md,
+  // "Broadband data of an independent model").
+  constexpr int kDraws = 20;
+  constexpr int kMinimumKnownSigma = 17;
+  constexpr int kMinimumEstimatedSigma = 14;
+  constexpr int kMinimumAccurate = 17;
+  constexpr double kNoise = 0.05;
+  const double tolerance[] = {0.05, 0.10, 0.10};
+  const auto rows = ppv_observations(test::kBroadbandDistances_m, PpvComponent::vertical);
+  const FallingWeightLoad load = test::broadband_drop();
+  const BroadbandSite sites[] = {{"A", test::broadband_site_a()}, {"B", test::broadband_site_b()}};
+  for (const BroadbandSite& site : sites) {
+    const double truth[] = {site.truth[0].youngs_modulus_pa, site.truth[0].thickness_m,
+                            site.truth[1].youngs_modulus_pa};
+    std::vector<SoilLayer> start = site.truth;
+    start[0].youngs_modulus_pa *= 1.3;
+    start[0].thickness_m *= 0.7;
+    start[1].youngs_modulus_pa *= 1.3;
+    const std::vector<double> clean = reference_falling_weight_ppv(site.truth, load, rows);
+    int known[3] = {0, 0, 0}, estimated[3] = {0, 0, 0}, accurate = 0, evaluations = 0;
+    double wall_s = 0.0;
+    for (int seed = 1; seed <= kDraws; ++seed) {
+      const SoilFitResult r =
+          fit_soil(start, load, rows, with_lognormal_noise(clean, kNoise, static_cast<unsigned>(seed)), {});
+      ASSERT_EQ(r.value.size(), 3u);
+      const double s = r.rms_residual_ln *
+                       std::sqrt(static_cast<double>(rows.size()) / (static_cast<double>(rows.size()) - 3.0));
+      bool all_accurate = true;
+      std::printf("site %s seed %2d:", site.name, seed);
+      for (std::size_t j = 0; j < 3; ++j) {
+        const double z = std::log(r.value[j] / truth[j]) / r.log_standard_deviation[j];
+        estimated[j] += std::abs(z) <= 2.0 ? 1 : 0;
+        known[j] += std::abs(z * s / kNoise) <= 2.0 ? 1 : 0;
+        all_accurate = all_accurate && std::abs(r.value[j] / truth[j] - 1.0) < tolerance[j];
+        std::printf("  %+6.2f %% ± %5.2f %% (z %+5.2f)", 100.0 * (r.value[j] / truth[j] - 1.0),
+                    100.0 * r.log_standard_deviation[j], z);
+      }
+      accurate += all_accurate ? 1 : 0;
+      evaluations += r.forward_evaluations;
+      wall_s += r.wall_time_s;
+      std::printf("  s %.3f, band %.0f Hz, %3d evaluations, %4.1f s%s%s\n", s, r.band_limit_hz,
+                  r.forward_evaluations, r.wall_time_s, all_accurate ? "" : ", OUTSIDE 5/10/10 %",
+                  r.poor_fit ? ", POOR FIT" : "");
+      std::fflush(stdout);
+    }
+    std::printf(
+        "site %s: ±2σ coverage, σ known: E1 %d, h1 %d, E2 %d of %d; σ estimated: E1 %d, h1 %d, E2 %d; within "
+        "5/10/10 %%: %d; %d forward evaluations, %.0f s\n",
+        site.name, known[0], known[1], known[2], kDraws, estimated[0], estimated[1], estimated[2], accurate,
+        evaluations, wall_s);
+    for (std::size_t j = 0; j < 3; ++j) {
+      EXPECT_GE(known[j], kMinimumKnownSigma) << "site " << site.name << ", parameter " << j;
+      EXPECT_GE(estimated[j], kMinimumEstimatedSigma) << "site " << site.name << ", parameter " << j;
+    }
+    EXPECT_GE(accurate, kMinimumAccurate) << "site " << site.name;
+  }
 }
 
 }  // namespace

@@ -10,7 +10,10 @@
 // ν = 0.3, ρ = 1600 kg/m³ over a halfspace E₂ = 704 MPa, ν = 0.3, ρ = 3500 kg/m³, both with a
 // hysteretic damping ratio β = 0.02 (the paper's 0.0003 is not used: the halfspace needs damping
 // and 0.02 is typical of soil at small strain). The drop: 50 kg from 1 m on a plate of radius
-// 0.15 m with a 25 ms half-sine pulse (parameters.md §4); band limit 100 Hz.
+// 0.15 m with a 25 ms half-sine pulse (parameters.md §4). These tests check the fit's mechanics,
+// and the forward model and the data share one fixed band limit of 100 Hz (kBand, which keeps
+// them fast); the converged broadband model, its independent reference and the fit of broadband
+// data are soil_broadband_test.cpp's.
 // Distances: 7 points between 2 and 30 m, roughly geometric (2, 4, 7, 11, 16, 22, 30 m). The
 // sensitivities of PPV to h₁ and E₂ oscillate with distance (interference of the waves guided in
 // the top layer), and with 2, 3, 5, 8, 12, 19, 30 m the h₁–E₂ correlation at the truth is 0.83
@@ -56,6 +59,21 @@ std::vector<PpvObservation> vertical_and_radial(const std::vector<double>& dista
   std::vector<PpvObservation> out = ppv_observations(distances_m, PpvComponent::vertical);
   for (const PpvObservation& o : ppv_observations(distances_m, PpvComponent::radial)) out.push_back(o);
   return out;
+}
+
+/// The model's options of these tests: the fixed band limit 100 Hz (f_0 of the 25 ms pulse).
+PpvModelOptions band_options(PpvComponent component = PpvComponent::vertical) {
+  PpvModelOptions o;
+  o.band_limit_hz = 100.0;
+  o.component = component;
+  return o;
+}
+
+/// The fit's options of these tests: the defaults at the fixed band.
+SoilFitOptions fit_options() {
+  SoilFitOptions o;
+  o.model = band_options();
+  return o;
 }
 
 /// σ of ln PPV of the synthetic measurements ("5 % noise").
@@ -126,11 +144,11 @@ TEST(FallingWeightPpv, DiscCubatureAgreesWithTheExactDiscAtAQuarterOfTheCost) {
   // 1e-3, a margin of 40 over the measured difference and 50 times below the 5 % noise of the data.
   constexpr double kCubatureTolerance = 1e-3;
   const FallingWeightLoad load;
-  PpvModelOptions exact;
+  PpvModelOptions exact = band_options();
   exact.disc_by_cubature = false;
   std::vector<double> cubature_ppv, exact_ppv;
-  const double cubature_s =
-      seconds_of([&] { cubature_ppv = falling_weight_ppv(paper_site(), load, kDistances_m); });
+  const double cubature_s = seconds_of(
+      [&] { cubature_ppv = falling_weight_ppv(paper_site(), load, kDistances_m, band_options()); });
   const double exact_s =
       seconds_of([&] { exact_ppv = falling_weight_ppv(paper_site(), load, kDistances_m, exact); });
   std::printf("forward evaluation (7 distances, 2-30 m, f_B = 100 Hz): cubature %.3f s, exact disc %.3f s\n",
@@ -147,10 +165,9 @@ TEST(FallingWeightPpv, DiscCubatureAgreesWithTheExactDiscAtAQuarterOfTheCost) {
 
 TEST(FallingWeightPpv, ComponentsAndAMeasuredForceRecord) {
   const FallingWeightLoad load;
-  PpvModelOptions radial, vector_sum;
-  radial.component = PpvComponent::radial;
-  vector_sum.component = PpvComponent::vector_sum;
-  const auto z = falling_weight_ppv(paper_site(), load, kDistances_m);
+  const PpvModelOptions radial = band_options(PpvComponent::radial);
+  const PpvModelOptions vector_sum = band_options(PpvComponent::vector_sum);
+  const auto z = falling_weight_ppv(paper_site(), load, kDistances_m, band_options());
   const auto x = falling_weight_ppv(paper_site(), load, kDistances_m, radial);
   const auto v = falling_weight_ppv(paper_site(), load, kDistances_m, vector_sum);
   for (std::size_t i = 0; i < z.size(); ++i) {
@@ -173,8 +190,10 @@ TEST(FallingWeightPpv, ComponentsAndAMeasuredForceRecord) {
                                             {30.0, PpvComponent::vertical},  {2.0, PpvComponent::radial}};
   const std::vector<double> three = {2.0, 7.0, 30.0};
   std::vector<double> z3, joint;
-  const double single_s = seconds_of([&] { z3 = falling_weight_ppv(paper_site(), load, three); });
-  const double joint_s = seconds_of([&] { joint = falling_weight_ppv(paper_site(), load, rows); });
+  const double single_s =
+      seconds_of([&] { z3 = falling_weight_ppv(paper_site(), load, three, band_options()); });
+  const double joint_s =
+      seconds_of([&] { joint = falling_weight_ppv(paper_site(), load, rows, band_options()); });
   const auto x3 = falling_weight_ppv(paper_site(), load, three, radial);
   const auto v3 = falling_weight_ppv(paper_site(), load, three, vector_sum);
   const std::vector<double> expected = {x3[2], z3[0], v3[1], x3[0], z3[2], x3[0]};
@@ -190,25 +209,24 @@ TEST(FallingWeightPpv, ComponentsAndAMeasuredForceRecord) {
   FallingWeightLoad measured;
   measured.dt_s = f.dt_s;
   measured.force_n = f.force_n;
-  const auto m = falling_weight_ppv(paper_site(), measured, kDistances_m);
+  const auto m = falling_weight_ppv(paper_site(), measured, kDistances_m, band_options());
   for (std::size_t i = 0; i < z.size(); ++i) EXPECT_EQ(m[i], z[i]);
 }
 
 TEST(SyntheticPpv, IsTheModelTimesSeededLogNormalNoise) {
   const FallingWeightLoad load;
-  const auto clean = falling_weight_ppv(paper_site(), load, kDistances_m);
-  const auto noisy = synthetic_ppv(paper_site(), load, kDistances_m, kNoise, 7u);
+  const auto clean = falling_weight_ppv(paper_site(), load, kDistances_m, band_options());
+  const auto noisy = synthetic_ppv(paper_site(), load, kDistances_m, kNoise, 7u, band_options());
   std::mt19937 generator(7u);
   std::normal_distribution<double> normal(0.0, kNoise);
   for (std::size_t i = 0; i < clean.size(); ++i)
     EXPECT_DOUBLE_EQ(noisy[i], clean[i] * std::exp(normal(generator)));
-  EXPECT_EQ(synthetic_ppv(paper_site(), load, kDistances_m, 0.0, 7u), clean);
+  EXPECT_EQ(synthetic_ppv(paper_site(), load, kDistances_m, 0.0, 7u, band_options()), clean);
   // Observations: one draw per row in their order, so the vertical rows first give the vertical
   // data of the same seed, and the radial rows get the next draws.
   const auto rows = vertical_and_radial(kDistances_m);
-  const auto both = synthetic_ppv(paper_site(), load, rows, kNoise, 7u);
-  PpvModelOptions radial;
-  radial.component = PpvComponent::radial;
+  const auto both = synthetic_ppv(paper_site(), load, rows, kNoise, 7u, band_options());
+  const PpvModelOptions radial = band_options(PpvComponent::radial);
   const auto clean_x = falling_weight_ppv(paper_site(), load, kDistances_m, radial);
   ASSERT_EQ(both.size(), 2 * clean.size());
   for (std::size_t i = 0; i < clean.size(); ++i) {
@@ -225,17 +243,17 @@ TEST(SoilFit, RecoversThePaperSiteFromNoisyVerticalAndRadialPpvStartingFortyPerc
   // (E₂), and over the 20 draws of soil_coverage_test.cpp all three criteria held in 15; with both
   // components σ ≈ 1.3–1.8 %, 2.0–2.3 % and 4–7 %, and they hold in 19 of 20 (the statistical claim
   // is the coverage test's; this test uses seed 3, one of the 19).
-  // Measured (seed 3, σ estimated, s² = 2·cost/(m − n) = 1.6e-3): E₁ +1.91 % ± 1.1 %, h₁ +2.11 %
-  // ± 1.5 %, E₂ +7.25 % ± 3.6 %, correlations 0.52, 0.44, 0.64; RMS residual 0.035 (z 0.023,
-  // x 0.044); 10 iterations after the search, 155 forward evaluations (112 in the search) of
-  // 0.16 s: 24 s on two shared cores (35 s under a heavier load). The vertical data of this seed
-  // alone gave +1.40 %, +1.27 %, +1.98 %.
+  // Measured (seed 3, σ estimated, s² = 2·cost/(m − n) = 1.6e-3): E₁ +1.91 % ± 1.1 %, h₁ +2.08 %
+  // ± 1.5 %, E₂ +7.38 % ± 3.6 %; RMS residual 0.035 (z 0.023, x 0.044); about 150 forward
+  // evaluations (110 in the search) of 0.035 s: 5 s on two cores. The vertical data of this seed
+  // alone gave +1.40 %, +1.27 %, +1.98 %. (At the fixed 100 Hz band of these tests; the broadband
+  // fit is soil_broadband_test.cpp's.)
   constexpr double kTopModulusTolerance = 0.05, kThicknessTolerance = 0.10, kHalfspaceModulusTolerance = 0.10;
   constexpr double kMaxWallTime_s = 60.0;
   const FallingWeightLoad load;
   const auto rows = vertical_and_radial(kDistances_m);
-  const auto data = synthetic_ppv(paper_site(), load, rows, kNoise, 3u);
-  const SoilFitResult r = fit_soil(start_profile(), load, rows, data, {});
+  const auto data = synthetic_ppv(paper_site(), load, rows, kNoise, 3u, band_options());
+  const SoilFitResult r = fit_soil(start_profile(), load, rows, data, fit_options());
   print_fit("paper site, z and x at 7 distances, 5 % noise (seed 3):", r);
   ASSERT_EQ(r.residual_ln.size(), rows.size());
   ASSERT_EQ(r.observations.size(), rows.size());
@@ -266,17 +284,20 @@ TEST(SoilFit, JacobianAgreesWithFiniteDifferencesAndGradientChecker) {
   // A PPV is a maximum over time: where two peaks of |v| are equally high it has a kink and no
   // derivative (the radial PPV at 16 m has one within 0.1 % of the truth's h₁ and one within
   // 0.6 % of its E₂, measured). There the one-sided differences D⁺ and D⁻ differ by more than the
-  // curvature of a smooth PPV gives (measured: 0.45 and 1.9 of max |J| at the two kinks, at most
-  // 0.18 elsewhere: the threshold 0.3 sits between), such an entry is reported as a kink, and the
-  // fit's slope must lie between D⁻ and D⁺ (the average over the kink, which is what
-  // Levenberg–Marquardt needs of it).
-  // Measured: (1) 8.3e-14 of max |J| = 2.15; 2 kinks (x at 16 m, columns h₁ and E₂: the fit's
-  // +1.73 and −0.46 against +2.59 and −0.96 with a step of 3e-3 and +4.02, −0.51 from Ridders);
-  // on the 40 smooth entries (2) 4.2e-3 and (3) 6.6e-3 of max |J|, the largest entry-wise relative
-  // difference from Ridders 0.149 (∂r/∂ln h₁ of z at 22 m, −0.081 against −0.095: small and on a
-  // rugged stretch of the PPV). Bounds: 1e-9 of max |J| for (1) (rounding); 2e-2 of max |J| for
-  // (2) and (3), three times the measured; 0.3 entry-wise for Ridders, which still catches a wrong
-  // sign, factor or column; at most 4 kinks (twice the measured).
+  // curvature of a smooth PPV gives, such an entry is reported as a kink, and the fit's slope must
+  // lie between D⁻ and D⁺ (the average over the kink, which is what Levenberg–Marquardt needs of
+  // it). Measured |D⁺ − D⁻|: 1.64 and 0.19 of max |J| at the two kinks, 0.18 and 0.18 in the h₁
+  // column at 30 m (the ripples of the far field: smooth, but curved), at most 0.10 elsewhere;
+  // the threshold 0.15 sits below the second kink, and the curved entries at 30 m get the weaker
+  // check of a kink.
+  // Measured: (1) 2.0e-13 of max |J| = 2.22; 4 entries over the threshold (x at 16 m, columns h₁
+  // and E₂: the fit's +1.99 and −0.73 against +3.50 and −0.96 with a step of 3e-3 and +4.04, −1.06
+  // from Ridders; the h₁ column at 30 m, z and x, where all three agree within 0.01); on the 38
+  // other entries (2) 4.4e-3 and (3) 5.9e-3 of max |J|, the largest entry-wise relative
+  // difference from Ridders 0.086 (∂r/∂ln h₁ of z at 22 m, −0.139 against −0.152: small and
+  // on a rugged stretch of the PPV). Bounds: 1e-9 of max |J| for (1) (rounding); 2e-2 of max |J|
+  // for (2) and (3); 0.3 entry-wise for Ridders, which still catches a wrong sign, factor or
+  // column; at most 6 entries over the threshold.
   // A step of 1e-3 would be worse, not better: the model jumps by up to 3e-5 in ln PPV where the
   // FFT length of receiver_velocities changes with the slowest Rayleigh speed (E₁), and the fit's
   // E₁ column then differed from Ridders' by 1.4 % (measured).
@@ -285,12 +306,12 @@ TEST(SoilFit, JacobianAgreesWithFiniteDifferencesAndGradientChecker) {
   constexpr double kIdentityTolerance = 1e-9;  // of max |J|: the same model at the same points
   constexpr double kScaledTolerance = 2e-2;
   constexpr double kCheckerPrecision = 0.3;
-  constexpr double kKinkJump = 0.3;  // |D⁺ − D⁻| above which an entry is a kink, of max |J|
-  constexpr Eigen::Index kMaxKinks = 4;
+  constexpr double kKinkJump = 0.15;  // |D⁺ − D⁻| above which an entry is a kink, of max |J|
+  constexpr Eigen::Index kMaxKinks = 6;
   const FallingWeightLoad load;
   const auto rows = vertical_and_radial(kDistances_m);
-  const auto data = synthetic_ppv(paper_site(), load, rows, kNoise, 3u);
-  const SoilFitOptions options;
+  const auto data = synthetic_ppv(paper_site(), load, rows, kNoise, 3u, band_options());
+  const SoilFitOptions options = fit_options();
   ASSERT_EQ(options.derivative_step_ln, kFitStep);
   const SoilJacobianCheck check =
       check_soil_jacobian(paper_site(), load, rows, data, options, kCheckerPrecision);
@@ -304,7 +325,7 @@ TEST(SoilFit, JacobianAgreesWithFiniteDifferencesAndGradientChecker) {
     if (j == 1) p[0].thickness_m = std::exp(std::log(p[0].thickness_m) + step);
     if (j == 2) p[1].youngs_modulus_pa = std::exp(std::log(p[1].youngs_modulus_pa) + step);
     Eigen::VectorXd out(m);
-    const auto v = falling_weight_ppv(p, load, rows);
+    const auto v = falling_weight_ppv(p, load, rows, band_options());
     for (Eigen::Index i = 0; i < m; ++i) out[i] = std::log(v[static_cast<std::size_t>(i)]);
     return out;
   };
@@ -370,9 +391,9 @@ TEST(SoilFit, ReportsParametersTheDataCannotDetermine) {
   const FallingWeightLoad load;
   {
     const std::vector<double> near = {2.0, 3.0, 4.0};
-    SoilFitOptions options;
+    SoilFitOptions options = fit_options();
     options.noise_sigma_ln = kNoise;
-    const auto data = synthetic_ppv(paper_site(), load, near, kNoise, 1u);
+    const auto data = synthetic_ppv(paper_site(), load, near, kNoise, 1u, band_options());
     const SoilFitResult r = fit_soil(start_profile(), load, near, data, options);
     print_fit("3 distances near the drop:", r);
     EXPECT_FALSE(r.identifiable[0] && r.identifiable[1] && r.identifiable[2]);
@@ -384,9 +405,9 @@ TEST(SoilFit, ReportsParametersTheDataCannotDetermine) {
     truth[0].thickness_m = 60.0;
     start[0].thickness_m = 42.0;
     start[0].youngs_modulus_pa *= 1.4;
-    SoilFitOptions options;
+    SoilFitOptions options = fit_options();
     options.parameters = {SoilParameter::top_youngs_modulus, SoilParameter::top_thickness};
-    const auto data = synthetic_ppv(truth, load, kDistances_m, kNoise, 1u);
+    const auto data = synthetic_ppv(truth, load, kDistances_m, kNoise, 1u, band_options());
     const SoilFitResult r = fit_soil(start, load, kDistances_m, data, options);
     print_fit("a 60 m top layer, fitting E1 and h1:", r);
     EXPECT_TRUE(r.identifiable[0]) << r.identifiability_message;
@@ -408,7 +429,7 @@ TEST(SoilFit, ControlDataOfAThreeLayerSoilGiveAPoorFit) {
   // flag them. With the vertical and the radial PPV (seed 1): RMS 0.150, χ² = 125.3 for 11
   // degrees of freedom (p = 2e-21) against RMS 0.056, χ² = 17.8 (p = 0.09).
   const FallingWeightLoad load;
-  SoilFitOptions options;
+  SoilFitOptions options = fit_options();
   options.noise_sigma_ln = kNoise;
   std::vector<SoilLayer> three = paper_site();
   SoilLayer stiff = three[0];
@@ -420,34 +441,86 @@ TEST(SoilFit, ControlDataOfAThreeLayerSoilGiveAPoorFit) {
   soft.density_kg_per_m3 = 1800.0;
   three = {three[0], stiff, soft};
   const auto wrong = fit_soil(start_profile(), load, kDistances_m,
-                              synthetic_ppv(three, load, kDistances_m, kNoise, 1u), options);
+                              synthetic_ppv(three, load, kDistances_m, kNoise, 1u, band_options()), options);
   print_fit("three-layer data, two-layer model (z):", wrong);
   EXPECT_TRUE(wrong.poor_fit);
   EXPECT_NE(wrong.poor_fit_reason.find("χ²"), std::string::npos) << wrong.poor_fit_reason;
-  const auto right = fit_soil(start_profile(), load, kDistances_m,
-                              synthetic_ppv(paper_site(), load, kDistances_m, kNoise, 1u), options);
+  const auto right =
+      fit_soil(start_profile(), load, kDistances_m,
+               synthetic_ppv(paper_site(), load, kDistances_m, kNoise, 1u, band_options()), options);
   print_fit("two-layer data, two-layer model (z):", right);
   EXPECT_FALSE(right.poor_fit) << right.poor_fit_reason;
   EXPECT_GT(wrong.rms_residual_ln, 2.0 * right.rms_residual_ln);
   // The same with the vertical and the radial PPV (14 rows, 11 degrees of freedom).
   const auto rows = vertical_and_radial(kDistances_m);
-  const auto wrong_zx =
-      fit_soil(start_profile(), load, rows, synthetic_ppv(three, load, rows, kNoise, 1u), options);
+  const auto wrong_zx = fit_soil(start_profile(), load, rows,
+                                 synthetic_ppv(three, load, rows, kNoise, 1u, band_options()), options);
   print_fit("three-layer data, two-layer model (z and x):", wrong_zx);
   EXPECT_TRUE(wrong_zx.poor_fit);
   EXPECT_NE(wrong_zx.poor_fit_reason.find("χ²"), std::string::npos) << wrong_zx.poor_fit_reason;
   const auto right_zx =
-      fit_soil(start_profile(), load, rows, synthetic_ppv(paper_site(), load, rows, kNoise, 1u), options);
+      fit_soil(start_profile(), load, rows,
+               synthetic_ppv(paper_site(), load, rows, kNoise, 1u, band_options()), options);
   print_fit("two-layer data, two-layer model (z and x):", right_zx);
   EXPECT_FALSE(right_zx.poor_fit) << right_zx.poor_fit_reason;
   EXPECT_GT(wrong_zx.rms_residual_ln, 2.0 * right_zx.rms_residual_ln);
+}
+
+TEST(SoilFit, FitsTheDampingOneFactorOrEachLayer) {
+  // Noise-free data of a site whose damping differs (β₁ = 0.05 in the layer, β₂ = 0.01 in the
+  // halfspace), the vertical and the radial PPV at the 7 distances, fitted from the true moduli
+  // and thickness with the damping off (no initial search: this checks the parameters' plumbing,
+  // not the search). (1) per layer: β₁ and β₂ start at 1.5 β₁ and 0.6 β₂ and come back within
+  // 2 %; (2) one factor on both: the start is the truth's ratios times 1.4, and the factor comes
+  // back as 1/1.4 within 2 % (the ratios of the layers kept). Measured: β₁ 0.050001, β₂ 0.01000,
+  // the factor 0.71428 (1/1.4 = 0.714286), 218 and 83 forward evaluations.
+  constexpr double kTolerance = 0.02;
+  const FallingWeightLoad load;
+  std::vector<SoilLayer> truth = paper_site();
+  truth[0].damping_ratio = 0.05;
+  truth[1].damping_ratio = 0.01;
+  const auto rows = vertical_and_radial(kDistances_m);
+  const auto data = synthetic_ppv(truth, load, rows, 0.0, 1u, band_options());
+  {
+    std::vector<SoilLayer> start = truth;
+    start[0].damping_ratio *= 1.5;
+    start[1].damping_ratio *= 0.6;
+    SoilFitOptions options = fit_options();
+    options.initial_search = false;
+    options.parameters.push_back(SoilParameter::top_damping_ratio);
+    options.parameters.push_back(SoilParameter::halfspace_damping_ratio);
+    const SoilFitResult r = fit_soil(start, load, rows, data, options);
+    print_fit("per-layer damping:", r);
+    ASSERT_EQ(r.value.size(), 5u);
+    EXPECT_EQ(r.names[3], "top_damping_ratio");
+    EXPECT_EQ(r.names[4], "halfspace_damping_ratio");
+    EXPECT_NEAR(r.value[3] / 0.05, 1.0, kTolerance);
+    EXPECT_NEAR(r.value[4] / 0.01, 1.0, kTolerance);
+    EXPECT_NEAR(r.profile[0].damping_ratio / 0.05, 1.0, kTolerance);
+    EXPECT_NEAR(r.profile[1].damping_ratio / 0.01, 1.0, kTolerance);
+    EXPECT_NEAR(r.value[0] / 120e6, 1.0, kTolerance);
+  }
+  {
+    std::vector<SoilLayer> start = truth;
+    for (SoilLayer& l : start) l.damping_ratio *= 1.4;
+    SoilFitOptions options = fit_options();
+    options.initial_search = false;
+    options.parameters.push_back(SoilParameter::damping_factor);
+    const SoilFitResult r = fit_soil(start, load, rows, data, options);
+    print_fit("one damping factor:", r);
+    ASSERT_EQ(r.value.size(), 4u);
+    EXPECT_EQ(r.names[3], "damping_factor");
+    EXPECT_NEAR(r.value[3] * 1.4, 1.0, kTolerance);
+    EXPECT_NEAR(r.profile[0].damping_ratio / 0.05, 1.0, kTolerance);
+    EXPECT_NEAR(r.profile[1].damping_ratio / 0.01, 1.0, kTolerance);
+  }
 }
 
 TEST(SoilFit, RejectsBadDataNamingTheRule) {
   const FallingWeightLoad load;
   const std::vector<double> d = {2.0, 4.0, 7.0, 11.0};
   const std::vector<double> v = {5e-3, 2.6e-3, 2.4e-3, 1.5e-3};
-  const SoilFitOptions options;
+  const SoilFitOptions options = fit_options();
   const auto fit = [&](const std::vector<SoilLayer>& start, const std::vector<double>& dd,
                        const std::vector<double>& vv,
                        const SoilFitOptions& o) { (void)fit_soil(start, load, dd, vv, o); };

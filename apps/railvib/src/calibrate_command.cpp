@@ -275,6 +275,28 @@ int run_calibrate_track(const CalibrateTrackArgs& args) {
   return 0;
 }
 
+namespace {
+
+/// The rules of calibrate soil's band options, each naming its flag (InvalidInput, exit 2).
+void throw_if_bad_band_options(const CalibrateSoilArgs& args) {
+  std::string bad;
+  const auto frequency = [&](const char* flag, double v, const char* zero) {
+    if (!(v >= 0.0 && std::isfinite(v)))
+      bad += fmt::format("{} = {}: must be a frequency >= 0 Hz (0: {})\n", flag, v, zero);
+  };
+  frequency("--lowpass-hz", args.lowpass_hz, "no low-pass filter");
+  frequency("--highpass-hz", args.highpass_hz, "no high-pass filter");
+  frequency("--band-hz", args.band_hz, "the band converges");
+  if (bad.empty() && args.highpass_hz > 0.0 && args.lowpass_hz > 0.0 &&
+      !(args.highpass_hz < args.lowpass_hz)) {
+    bad += fmt::format("--highpass-hz = {}: must be below --lowpass-hz = {} (the recorder's pass band)\n",
+                       args.highpass_hz, args.lowpass_hz);
+  }
+  if (!bad.empty()) throw InvalidInput("calibrate soil: " + bad.substr(0, bad.size() - 1));
+}
+
+}  // namespace
+
 int run_calibrate_soil(const CalibrateSoilArgs& args) {
   const CaseText c = load_case_text(args.case_file);
   CaseDocument document = CaseDocument::parse_string(c.text, c.name);
@@ -327,11 +349,31 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
     force_source = force.source;
   }
   id::SoilFitOptions options;
-  if (args.fit_damping) options.parameters.push_back(id::SoilParameter::damping_ratio);
+  if (args.fit_damping == "common") {
+    options.parameters.push_back(id::SoilParameter::damping_factor);
+  } else if (args.fit_damping == "per-layer") {
+    options.parameters.push_back(id::SoilParameter::top_damping_ratio);
+    options.parameters.push_back(id::SoilParameter::halfspace_damping_ratio);
+  } else if (!args.fit_damping.empty()) {
+    throw InvalidInput(
+        fmt::format("--fit-damping = \"{}\": must be given alone (or \"common\": one factor "
+                    "on every layer's ratio) or be \"per-layer\"",
+                    args.fit_damping));
+  }
   options.noise_sigma_ln = args.noise;
+  throw_if_bad_band_options(args);
+  options.model.lowpass_hz = args.lowpass_hz;
+  options.model.highpass_hz = args.highpass_hz;
+  options.model.band_limit_hz = args.band_hz;
   spdlog::info("calibrate soil: {} PPV values from {} ({}), load: {}", ppv.distance_m.size(), ppv.source,
                component_counts, force_source);
   const id::SoilFitResult fit = id::fit_soil(layers, load, observations, ppv.ppv_m_per_s, options);
+  spdlog::info("calibrate soil: the model's band {:.4g} Hz ({}), {} forward evaluations of {:.2f} s",
+               fit.band_limit_hz,
+               fit.band_automatic
+                   ? (fit.band_converged ? "converged" : "NOT converged below the record's band")
+                   : "fixed",
+               fit.forward_evaluations, fit.forward_evaluation_s);
   std::printf("%s\n", fit.brief_report().c_str());
   if (fit.poor_fit) spdlog::warn("calibrate soil: POOR FIT: {}", fit.poor_fit_reason);
   if (!fit.identifiability_message.empty()) spdlog::warn("calibrate soil: {}", fit.identifiability_message);
@@ -352,11 +394,25 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
       case id::SoilParameter::halfspace_youngs_modulus:
         path = fmt::format("soil.layers[{}].youngs_modulus_pa", last);
         break;
-      case id::SoilParameter::damping_ratio:
+      case id::SoilParameter::damping_factor:
+        // Recorded as the top layer's ratio; every layer's ratio is its start value times the factor.
         path = "soil.layers[0].damping_ratio";
         for (std::size_t l = 1; l < layers.size(); ++l)
-          extra.push_back({fmt::format("soil.layers[{}].damping_ratio", l), fit.value[k]});
+          extra.push_back({fmt::format("soil.layers[{}].damping_ratio", l), fit.profile[l].damping_ratio});
         break;
+      case id::SoilParameter::top_damping_ratio:
+        path = "soil.layers[0].damping_ratio";
+        break;
+      case id::SoilParameter::halfspace_damping_ratio:
+        path = fmt::format("soil.layers[{}].damping_ratio", last);
+        break;
+    }
+    if (options.parameters[k] == id::SoilParameter::damping_factor) {
+      // The record holds the top layer's ratio, f β₁ (σ of ln β₁ = σ of ln f).
+      const double fitted = fit.profile.front().damping_ratio;
+      values.push_back({path, "top_damping_ratio_times_common_factor", layers.front().damping_ratio, fitted,
+                        fitted * fit.log_standard_deviation[k], static_cast<bool>(fit.identifiable[k])});
+      continue;
     }
     values.push_back({path, fit.names[k], fit.initial[k], fit.value[k], fit.standard_deviation[k],
                       static_cast<bool>(fit.identifiable[k])});
@@ -370,6 +426,17 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
       {"force", toml_string(force_source)},
       {"component", toml_string(fmt::format("{}", fmt::join(components, "+")))},
       {"points", std::to_string(observations.size())},
+      {"band_limit_hz", toml_number(fit.band_limit_hz)},
+      {"band",
+       toml_string(fit.band_automatic
+                       ? fmt::format("converged at the start profile{} (record's band {:.6g} Hz){}",
+                                     fit.band_converged ? "" : ": NOT converged below the record's band",
+                                     fit.record_band_hz,
+                                     fit.band_raised ? "; raised once by 1.5 at the fitted profile" : "")
+                       : "fixed (--band-hz)")},
+      {"band_check_change", toml_number(fit.band_check_change)},
+      {"lowpass_hz", toml_number(args.lowpass_hz)},
+      {"highpass_hz", toml_number(args.highpass_hz)},
       {"date", toml_string(utc_now())},
       {"railvib", toml_string(fmt::format("{} ({})", RAILVIB_VERSION, kGitRevision))},
       {"cost", toml_number(fit.cost)},
@@ -512,8 +579,12 @@ int synthesize_soil(const CaseText& c, const SynthesizeArgs& args) {
   for (id::PpvComponent component : {id::PpvComponent::vertical, id::PpvComponent::radial}) {
     for (double d : kSyntheticDistancesM) observations.push_back({d, component});
   }
-  const std::vector<double> ppv = id::synthetic_ppv(truth, load, observations, kSyntheticPpvNoise, args.seed);
+  // The independent reference, not the fit's model (falling_weight_model.hpp): at the record's band,
+  // with the exact disc, a finer wavenumber integration and the plain FFT on the real axis.
+  const std::vector<double> ppv = id::with_lognormal_noise(
+      id::reference_falling_weight_ppv(truth, load, observations), kSyntheticPpvNoise, args.seed);
   const id::ForceHistory force = id::drop_force_history(load);
+  const double band_hz = id::record_band_hz(load);
   fs::create_directories(args.out_dir);
   StagedOutput out(args.out_dir);
   out.add("ppv.csv", [&](std::ostream& o) {
@@ -548,14 +619,18 @@ int synthesize_soil(const CaseText& c, const SynthesizeArgs& args) {
       out,
       fmt::format("# SYNTHETIC falling-weight PPV\n\nMade by `railvib synthesize soil {} --seed {}` from "
                   "the case's soil (truth.toml): the vertical (`z`) and the radial (`x`, away from the "
-                  "drop) PPV of the layered-halfspace model under the modelled drop (force.csv) at {} m, "
-                  "as a triaxial geophone at each distance records them, each times its own exp(σ z), "
-                  "z ~ N(0, 1), σ = {}, std::mt19937({}). Draw order: one draw per row of ppv.csv, in "
-                  "the order of the rows: first the {} vertical values by increasing distance, then the "
-                  "{} radial ones (the vertical rows are those of a vertical-only set of the same seed). "
-                  "Not a measurement.\n",
+                  "drop) PPV under the modelled drop (force.csv) at {} m, as a triaxial geophone at each "
+                  "distance records them, each times its own exp(σ z), z ~ N(0, 1), σ = {}, "
+                  "std::mt19937({}). Draw order: one draw per row of ppv.csv, in the order of the rows: "
+                  "first the {} vertical values by increasing distance, then the {} radial ones (the "
+                  "vertical rows are those of a vertical-only set of the same seed).\n\nThe clean values "
+                  "come from the independent reference of "
+                  "identification/include/railvib/identification/falling_weight_model.hpp, not from the "
+                  "model `railvib calibrate soil` fits: broadband to the record's band of {:.6g} Hz (the "
+                  "Nyquist frequency of force.csv), the exact disc, a wavenumber integration twice as "
+                  "fine, and the plain FFT on the real frequency axis. Not a measurement.\n",
                   c.name, args.seed, fmt::join(kSyntheticDistancesM, ", "), kSyntheticPpvNoise, args.seed,
-                  std::size(kSyntheticDistancesM), std::size(kSyntheticDistancesM)));
+                  std::size(kSyntheticDistancesM), std::size(kSyntheticDistancesM), band_hz));
   out.commit();
   spdlog::info("wrote ppv.csv, force.csv, truth.toml and README.md (SYNTHETIC) in {}", args.out_dir);
   return 0;

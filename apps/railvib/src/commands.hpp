@@ -85,8 +85,12 @@ struct CalibrateSoilArgs {
   std::string ppv_file;
   std::string force_file;  ///< time_s,force_n; empty: the modelled drop
   double drop_mass_kg = 50.0, drop_height_m = 1.0, contact_stiffness_n_per_m = 7.9e5, plate_radius_m = 0.15;
-  bool fit_damping = false;
-  double noise = 0.0;  ///< σ of ln PPV, when known
+  /// Damping fitted: "" (the case's ratios as given), "common" (one factor on every layer's) or
+  /// "per-layer" (the top layer's and the halfspace's).
+  std::string fit_damping;
+  double noise = 0.0;                          ///< σ of ln PPV, when known
+  double lowpass_hz = 0.0, highpass_hz = 0.0;  ///< the recorder's filters [Hz]; 0: none
+  double band_hz = 0.0;                        ///< the model's band limit [Hz]; 0: converged
   std::string out_file;
 };
 

@@ -141,7 +141,19 @@ int main(int argc, char** argv) {
                            "Modelled drop: buffer stiffness [N/m] (default 7.9e5: a 25 ms pulse)");
   cal_soil_cmd->add_option("--plate-radius", cal_soil.plate_radius_m,
                            "Loading plate radius [m] (default 0.15)");
-  cal_soil_cmd->add_flag("--fit-damping", cal_soil.fit_damping, "Also fit one damping ratio for every layer");
+  cal_soil_cmd
+      ->add_option("--fit-damping", cal_soil.fit_damping,
+                   "Also fit the damping: alone (or 'common'), one factor on every layer's ratio; "
+                   "'per-layer', the top layer's and the halfspace's ratios")
+      ->expected(0, 1)
+      ->default_str("common");
+  cal_soil_cmd->add_option("--lowpass-hz", cal_soil.lowpass_hz,
+                           "The recorder's low-pass filter [Hz]: the model passes the same 4th-order "
+                           "Butterworth (default: none, the model's band converges up to the record's)");
+  cal_soil_cmd->add_option("--highpass-hz", cal_soil.highpass_hz,
+                           "The recorder's high-pass filter [Hz] (4th-order Butterworth; default: none)");
+  cal_soil_cmd->add_option("--band-hz", cal_soil.band_hz,
+                           "Fix the model's band limit [Hz] (default: converged at the start profile)");
   cal_soil_cmd->add_option("--noise", cal_soil.noise, "σ of ln PPV of the measurement, if known");
   cal_soil_cmd->add_option("--out", cal_soil.out_file, "Calibrated case file (fit.json is written beside it)")
       ->required();

@@ -512,6 +512,9 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
 // ---------------------------------------------------------------------------------------------
 // The calibration round trip
 
+/// The damping ratio of the calibration case's soil (every layer) [-].
+constexpr double kCalibrationSoilDamping = 0.03;
+
 CaseReport run_calibration_case(const fs::path& suite_dir) {
   const auto start = std::chrono::steady_clock::now();
   CaseReport report;
@@ -547,17 +550,25 @@ CaseReport run_calibration_case(const fs::path& suite_dir) {
         case_number(track_cal, "calibrated.toml", "track", k) / case_number(truth, name, "track", k),
         damping ? 0.10 : 0.03));
   }
-  // Soil: PPV at 7 distances with 5 % noise (seed 1), the start 30 % thicker and 40 % stiffer top
-  // layer and a 30 % softer halfspace.
-  synth.what = "soil";
-  synth.out_dir = (dir / "soil" / "data").string();
+  // Soil: the shipped site with β = 0.03 in every layer (a soil at small strain: under the
+  // shipped 0.0003 the falling-weight band does not converge below the record's, and the fit takes
+  // minutes); broadband PPV of the independent reference at 7 distances with 5 % noise (seed 1);
+  // the start 30 % thicker and 40 % stiffer top layer and a 30 % softer halfspace.
   fs::create_directories(dir / "soil");
-  if (run_synthesize(synth) != 0) throw NumericalError("calibration: synthesize soil failed");
   CaseDocument document = CaseDocument::parse_string(truth, name);
   CaseTable root = document.root();
   const auto layers = read_soil_layers(root);
+  std::vector<CaseValue> damped;
+  for (std::size_t l = 0; l < layers.size(); ++l)
+    damped.push_back({fmt::format("soil.layers[{}].damping_ratio", l), kCalibrationSoilDamping});
+  const std::string soil_truth = with_case_values(truth, name, damped);
+  write_text(dir / "soil" / "truth_case.toml", soil_truth);
+  synth.what = "soil";
+  synth.case_file = (dir / "soil" / "truth_case.toml").string();
+  synth.out_dir = (dir / "soil" / "data").string();
+  if (run_synthesize(synth) != 0) throw NumericalError("calibration: synthesize soil failed");
   write_text(dir / "soil" / "start.toml",
-             with_case_values(truth, name,
+             with_case_values(soil_truth, name,
                               {{"soil.layers[0].thickness_m", 1.3 * layers[0].thickness_m},
                                {"soil.layers[0].youngs_modulus_pa", 1.4 * layers[0].youngs_modulus_pa},
                                {"soil.layers[1].youngs_modulus_pa", 0.7 * layers[1].youngs_modulus_pa}}));
@@ -581,12 +592,13 @@ CaseReport run_calibration_case(const fs::path& suite_dir) {
                                fitted[1].youngs_modulus_pa / layers[1].youngs_modulus_pa, 0.10));
   report.summary =
       "`railvib synthesize` makes SYNTHETIC measurements of the shipped case (track receptance with 2 % "
-      "magnitude "
-      "and 2 degree phase noise; falling-weight PPV with 5 % noise; seed 1); `railvib calibrate` fits them "
-      "from a "
-      "start 50 % off (track) and 30-40 % off (soil). Bounds: stiffness 3 %, damping 10 %, top-layer modulus "
-      "5 %, thickness and halfspace modulus 10 %. The fits' records (fit.json) hold the standard deviations; "
-      "over 20 noise draws the three soil bounds hold together in 19 (docs/theory.md).";
+      "magnitude and 2 degree phase noise; falling-weight PPV of the independent broadband reference, the "
+      "shipped soil with damping ratio 0.03, 5 % noise; seed 1); `railvib calibrate` fits them from a start "
+      "50 % off (track) and 30-40 % off (soil; the model's band converged). Bounds: stiffness 3 %, damping "
+      "10 %, top-layer modulus 5 %, thickness and halfspace modulus 10 %. The fits' records (fit.json) hold "
+      "the standard deviations and the soil model's band; the coverage of the soil fit over noise draws is "
+      "in "
+      "docs/theory.md.";
   report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }

@@ -19,8 +19,20 @@ using Complex = std::complex<double>;
 
 SuperpositionSpectra::SuperpositionSpectra(const std::vector<SoilLayer>& profile, const VerticalLoads& loads,
                                            const std::vector<Receiver>& receivers, double ceiling_hz,
-                                           const WavenumberIntegrationOptions& options)
-    : profile_(profile), start_(loads.start), dt_s_(loads.dt_s), ceiling_hz_(ceiling_hz), options_(options) {
+                                           const WavenumberIntegrationOptions& options,
+                                           const SuperpositionSynthesis& synthesis)
+    : profile_(profile),
+      start_(loads.start),
+      dt_s_(loads.dt_s),
+      ceiling_hz_(ceiling_hz),
+      options_(options),
+      synthesis_(synthesis) {
+  if (!(synthesis.settling_factor >= 1.0) || !std::isfinite(synthesis.settling_factor))
+    throw InvalidInput(
+        fmt::format("SuperpositionSynthesis::settling_factor = {}: must be >= 1", synthesis.settling_factor));
+  if (!(synthesis.kept_duration_s >= 0.0) || !std::isfinite(synthesis.kept_duration_s))
+    throw InvalidInput(fmt::format("SuperpositionSynthesis::kept_duration_s = {}: must be >= 0 s",
+                                   synthesis.kept_duration_s));
   RAILVIB_VERIFY(!loads.forces_n.empty() && loads.forces_n.size() == loads.centres_m.size(),
                  "one force history per load centre");
   samples_ = loads.forces_n.front().size();
@@ -45,7 +57,7 @@ SuperpositionSpectra::SuperpositionSpectra(const std::vector<SoilLayer>& profile
     slowest =
         std::min(slowest, rayleigh_to_shear_speed_ratio(s.poisson_ratio) * s.shear_wave_speed_m_per_s());
   }
-  settling_s_ = 2.0 * reach / slowest + 0.2;
+  settling_s_ = synthesis.settling_factor * (2.0 * reach / slowest + 0.2);
   const SynthesisPlan plan = plan_for(ceiling_hz);
   omega_ = plan.complex_angular_frequency_rad_per_s();
   for (const auto& f : loads.forces_n) {
@@ -71,12 +83,21 @@ SynthesisPlan SuperpositionSpectra::plan_for(double band_limit_hz) const {
   // The top 20 % of the band is tapered (raised cosine): a load with energy at the band limit
   // then rings far less than with a sharp cut, at the price of that part of the band.
   SynthesisOptions synthesis;
-  synthesis.max_amplification = 100.0;
-  synthesis.taper_fraction = 0.2;
-  // Preloaded loads keep only the record: the bound applies there, and the padding need only
-  // hold the settling beyond it (half the bins of bounding the whole settled window).
-  if (start_ == VerticalLoads::Start::preloaded) synthesis.kept_output_samples = samples_;
+  synthesis.wrap_around_suppression = synthesis_.wrap_around_suppression;
+  synthesis.max_amplification = synthesis_.max_amplification;
+  synthesis.taper_fraction = synthesis_.taper_fraction;
+  // Only the kept samples bound the amplification: preloaded loads keep the record, and the
+  // padding need only hold the settling beyond it (half the bins of bounding the whole window).
+  synthesis.kept_output_samples = kept_samples();
   return plan_synthesis(dt_s_, samples_, settling_s_, band_limit_hz, synthesis);
+}
+
+std::size_t SuperpositionSpectra::kept_samples() const {
+  const auto window = samples_ + static_cast<std::size_t>(std::ceil(settling_s_ / dt_s_ - 1e-9));
+  std::size_t kept = start_ == VerticalLoads::Start::preloaded ? samples_ : window;
+  if (synthesis_.kept_duration_s > 0.0)
+    kept = std::min(kept, static_cast<std::size_t>(std::ceil(synthesis_.kept_duration_s / dt_s_)) + 1);
+  return std::max<std::size_t>(kept, 1);
 }
 
 void SuperpositionSpectra::extend_to(double band_limit_hz) {
@@ -110,14 +131,14 @@ void SuperpositionSpectra::extend_to(double band_limit_hz) {
   evaluated_hz_ = std::max(evaluated_hz_, band_limit_hz);
 }
 
-ReceiverVelocities SuperpositionSpectra::velocities(double band_limit_hz) const {
+ReceiverVelocities SuperpositionSpectra::velocities(
+    double band_limit_hz, const std::function<std::complex<double>(std::complex<double>)>& filter) const {
   if (!(band_limit_hz > 0.0) || !(band_limit_hz <= evaluated_hz_ * (1.0 + 1e-12))) {
     throw InvalidInput(fmt::format("band limit {} Hz: the superposition is evaluated up to {} Hz only",
                                    band_limit_hz, evaluated_hz_));
   }
   const SynthesisPlan plan = plan_for(band_limit_hz);
-  const std::size_t output_samples =
-      start_ == VerticalLoads::Start::preloaded ? samples_ : plan.output_samples();
+  const std::size_t output_samples = std::min(kept_samples(), plan.output_samples());
   ReceiverVelocities out;
   out.dt_s = dt_s_;
   out.decay_rate_per_s = plan.decay_rate_per_s();
@@ -135,7 +156,11 @@ ReceiverVelocities SuperpositionSpectra::velocities(double band_limit_hz) const 
   for (const auto& s : spectrum_) {
     std::array<std::vector<double>, 3> v;
     for (std::size_t c = 0; c < 3; ++c) {
-      const std::vector<Complex> bins(s[c].begin(), s[c].begin() + static_cast<long>(plan.bins()));
+      std::vector<Complex> bins(s[c].begin(), s[c].begin() + static_cast<long>(plan.bins()));
+      if (filter) {
+        const auto& w = plan.complex_angular_frequency_rad_per_s();
+        for (std::size_t k = 0; k < bins.size(); ++k) bins[k] *= filter(w[k]);
+      }
       v[c] = damped_inverse(plan, bins, output_samples);
     }
     out.velocity_m_per_s.push_back(std::move(v));

@@ -236,7 +236,7 @@ double wavenumber_limit_rad_per_m(const std::vector<SoilLayer>& profile, Complex
     slowest_shear = std::min(slowest_shear, layer.shear_wave_speed_m_per_s());
   double kmax = options.kmax_factor * std::abs(omega) / slowest_shear;
   if (profile.size() > 1) kmax = std::max(kmax, 12.0 / profile.front().thickness_m);
-  if (shape == AxisymmetricShape::disc) kmax = std::max(kmax, 60.0 / disc_radius_m);
+  if (shape == AxisymmetricShape::disc) kmax = std::max(kmax, options.disc_kmax_radii / disc_radius_m);
   return kmax;
 }
 

@@ -2,39 +2,11 @@
 // halfspace fitted to the peak particle velocities (PPV) measured at the surface at several
 // distances from the drop (metrics-and-formats.md §1.11 and §2.3; parameters.md §4).
 //
-// Forward model (falling_weight_ppv). The drop's vertical force F(t) (downward positive) acts
-// uniformly on the disc of the plate (radius a), from rest; the surface velocities at receivers on
-// the x axis at the measurement distances r_i come from halfspace::receiver_velocities (exact
-// layer stiffness matrices, wavenumber integration, complex-frequency FFT synthesis), and each
-// observation i (a distance r_i and a component c_i, PpvObservation) gives
-//   PPV_i = max_t |v_c(r_i, t)|,   c = z (vertical), x (radial), or the vector sum √(v_x² + v_z²)
-// (v_y = 0 on the x axis), with the peak refined by a parabola through the largest sample and its
-// neighbours. The three components come from the same synthesis: the velocities are computed once
-// per evaluation at the distinct distances (one receiver per distance, however many components
-// are observed there), so the vertical and the radial PPV of a triaxial geophone together cost
-// what one of them costs. F(t) is either a measured force record or the modelled drop: a mass m falling from
-// a height h hits the plate at v₀ = √(2 g h) and bounces off a linear contact spring k_c (the
-// rubber buffer, much softer than the soil under the plate), giving the half-sine
-//   F(t) = m v₀ ω sin(ωt) for 0 ≤ t ≤ π/ω,  ω = √(k_c/m),  F = 0 otherwise
-// (impulse 2 m v₀, an elastic rebound). The defaults (50 kg, 1 m, k_c = 7.9e5 N/m) give a 25 ms
-// pulse of 27.8 kN peak, typical of a rubber-buffered plate (20–30 ms).
-//
-// Band limit. The model's velocities are low-pass filtered at f_B (the synthesis tapers its top
-// 20 %); by default f_B = f_e/0.8 rounded up to 10 Hz, f_e holding all but 3e-3 of the force
-// energy: 100 Hz for the default pulse. The half-sine's spectrum falls only as f⁻², so near the
-// plate the PPV depends on f_B (measured, exact disc, 2 m: 5.12 mm/s at 100 Hz, 5.10 at 200 Hz,
-// 5.27 at 300 Hz, 5.54 at 650 Hz; at 30 m 0.30 mm/s at all of them): filter the measured
-// velocities at the same f_B, or set f_B to the instrument's band.
-//
-// Cost of one evaluation. The Green's functions are evaluated on f_B × T bins (T ≈ 2 × (2 r_max /
-// c_R,min + 0.2 s), receiver_velocities' window and padding: 121 bins for 30 m), independently of
-// Δt, with one wavenumber integral per bin shared by all receivers; the only receivers are the
-// measurement points. The exact disc needs wavenumbers up to 60/a (400 rad/m), so when every
-// distance is at least 5 a the disc is replaced by a degree-3 cubature of point loads (2 distinct
-// sources for receivers on the x axis; PPV within 2.5e-5 of the exact disc, measured); the Bessel
-// functions of the 2 × m offsets then dominate. Measured for 7 distances from 2 to 30 m: about
-// 0.08 s per evaluation on two idle cores (0.2–0.4 s when they are shared), the exact disc about 4
-// times as long.
+// The forward model is falling_weight_model.hpp's falling_weight_ppv, at one band for the whole
+// fit: the band the model converges at for the start profile (falling_weight_band), or the one
+// SoilFitOptions::model fixes. The fitted profile is checked again at 1.5 times that band; when
+// its PPVs move by more than the band's tolerance there, the fit goes on at the raised band from
+// where it stopped (SoilFitResult::band_*).
 //
 // Fit (fit_soil). Unknowns x_j = ln p_j (positivity), one residual per observation (row) i,
 //   r_i = ln(PPV_model,i / PPV_meas,i) / σ     (σ = SoilFitOptions::noise_sigma_ln, or 1),
@@ -86,7 +58,10 @@
 // known) when the RMS residual exceeds max_rms_residual_ln.
 //
 // Limits. The covariance is local: a second minimum that fits as well (possible with 7 PPV
-// values; e.g. a 30 m top layer was fitted as 11.7 ± 1.2 m) is not detected. Seven PPV values
+// values; e.g. a 30 m top layer was fitted as 11.7 ± 1.2 m) is not detected. Nor is a better
+// minimum the search missed: on broadband data of 8 vertical PPV values (soil_coverage_test.cpp)
+// the fit ended in a second basin of the h₁–E₂ valley (h₁ +13 to +28 %, E₂ +60 to +118 %) in 4 of
+// 40 draws where a fit started at the truth found a lower cost. Seven PPV values
 // say little about the layering: a two-layer fit of three-layer data can leave an RMS of only
 // 0.03–0.10 (measured), so the poor-fit test needs σ (repeated drops give it). The model is linear
 // elastic with hysteretic damping (the soil under a falling weight is often mildly non-linear near
@@ -97,146 +72,26 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "railvib/common/shared_blocks.hpp"
-#include "railvib/halfspace/wavenumber_integration.hpp"
-#include "railvib/identification/measurements.hpp"  // ForceHistory
+#include "railvib/identification/falling_weight_model.hpp"
 
 namespace railvib::identification {
 
-/// The falling-weight load: a measured force record (when force_n is not empty) or the modelled
-/// drop (the half-sine of the file comment).
-struct FallingWeightLoad {
-  /// Drop mass m [kg]; > 0 (modelled drop).
-  double drop_mass_kg = 50.0;
-  /// Drop height h [m]; > 0 (modelled drop).
-  double drop_height_m = 1.0;
-  /// Contact (buffer) stiffness k_c [N/m]; > 0 (modelled drop). Pulse duration π √(m/k_c):
-  /// 7.9e5 N/m with 50 kg gives 25 ms.
-  double contact_stiffness_n_per_m = 7.9e5;
-  /// Acceleration of gravity g [m/s²]; > 0.
-  double gravity_m_per_s2 = 9.81;
-  /// Radius a of the loading plate [m]; > 0. The force is spread uniformly over the disc.
-  double plate_radius_m = 0.15;
-  /// Sampling interval of force_n [s]; > 0 when force_n is given.
-  double dt_s = 0.0;
-  /// Measured force history [N], downward positive, F = 0 before the first and after the last
-  /// sample; empty: the modelled drop.
-  std::vector<double> force_n;
-};
-
-/// Impact speed v₀ = √(2 g h) of the modelled drop [m/s].
-[[nodiscard]] double impact_speed_m_per_s(const FallingWeightLoad& load);
-/// Duration π/ω = π √(m/k_c) of the modelled half-sine pulse [s].
-[[nodiscard]] double pulse_duration_s(const FallingWeightLoad& load);
-/// The force history of the load (downward positive): the measured one (source "measured"), or
-/// the modelled half-sine sampled with `samples_per_pulse` intervals over its duration, the first
-/// and last samples zero (source "modelled drop").
-[[nodiscard]] ForceHistory drop_force_history(const FallingWeightLoad& load, int samples_per_pulse = 100);
-
-/// Which velocity component the PPV is taken of (the `component` column of the PPV CSV).
-enum class PpvComponent {
-  vertical,   ///< 'z': v_z (up)
-  radial,     ///< 'x': v_x, away from the drop (receivers on the x axis)
-  vector_sum  ///< √(v_x² + v_y² + v_z²) at each instant
-};
-
-/// The component of a CSV code: 'z' vertical, 'x' radial, 'v' (or 's') vector sum; 'y' (the
-/// transverse component, zero on the axis of an axisymmetric source) is an InvalidInput.
-[[nodiscard]] PpvComponent ppv_component(char code);
-
-/// The CSV code of a component: 'z', 'x' or 'v'.
-[[nodiscard]] char ppv_component_code(PpvComponent component);
-
-/// One PPV value to model or fit: a receiver on the x axis at a distance from the centre of the
-/// plate, and the component its PPV is taken of (a triaxial geophone gives a vertical and a
-/// radial observation at its distance).
-struct PpvObservation {
-  /// Distance r from the centre of the plate [m]; > 0.
-  double distance_m = 0.0;
-  /// The component of the PPV.
-  PpvComponent component = PpvComponent::vertical;
-};
-
-/// One observation of `component` at each distance, in the order of the distances.
-[[nodiscard]] std::vector<PpvObservation> ppv_observations(const std::vector<double>& distances_m,
-                                                           PpvComponent component);
-
-/// Numerics of the forward model.
-struct PpvModelOptions {
-  /// The component of the PPV for the functions given distances only (every PPV of this
-  /// component); the functions given PpvObservation use each observation's own and ignore this.
-  PpvComponent component = PpvComponent::vertical;
-  /// Band limit f_B of the synthesis [Hz]; 0: automatic from the force spectrum (below). The
-  /// model's velocities are low-pass filtered at f_B (raised-cosine taper over its top 20 %), and
-  /// near the plate the PPV depends on it (see the file comment): measured velocities should be
-  /// filtered the same way, or f_B set to the instrument's upper band limit.
-  double band_limit_hz = 0.0;
-  /// Automatic band limit: f_B = f_e / 0.8 rounded up to 10 Hz, where f_e is the smallest
-  /// frequency with at most this fraction of the force energy (Parseval, zero-padded spectrum)
-  /// above it; in (0, 0.1]. 3e-3 gives f_e = 77 Hz and f_B = 100 Hz for the default 25 ms pulse
-  /// (above its main lobe, 1.5/duration = 60 Hz).
-  double band_energy_fraction = 3e-3;
-  /// Samples per pulse duration of the modelled drop (Δt = duration / this, also the output
-  /// sampling); >= 20. 100 samples (0.25 ms) resolve the 10 ms period of the band limit 40 times,
-  /// and the peak is refined by a parabola through the largest sample and its neighbours.
-  int samples_per_pulse = 100;
-  /// Model the uniform disc by 4 point loads (a degree-3 cubature on the disc, 2 distinct
-  /// sources for receivers on the x axis) when every distance is at least 5 plate radii: about 4
-  /// times cheaper than the exact disc, whose wavenumber integral must reach 60/a, and the same
-  /// PPV to 2.5e-5 (measured). false: always the exact disc.
-  bool disc_by_cubature = true;
-  /// The wavenumber integration. Its relative tolerance sets the noise of the model (the
-  /// adaptive panels change with the parameters), which the central differences divide by
-  /// their step: keep it <= 1e-6. k_max = 4 ω/c_S (not 8) and 64 pole-scan samples (not 256)
-  /// change the PPV by < 3e-5 at distances >= 5 plate radii and save 25 % (measured).
-  halfspace::WavenumberIntegrationOptions integration = {.kmax_factor = 4.0, .pole_scan_samples = 64};
-};
-
-/// PPV [m/s] of each observation (its distance r_i > 0 m from the centre of the plate, its
-/// component) at the surface of the layered `profile` (top to bottom, the last layer the
-/// halfspace, whose damping ratio must be > 0). One synthesis at the distinct distances serves
-/// every component (options.component is not used). Throws InvalidInput for bad input.
-[[nodiscard]] std::vector<double> falling_weight_ppv(const std::vector<SoilLayer>& profile,
-                                                     const FallingWeightLoad& load,
-                                                     const std::vector<PpvObservation>& observations,
-                                                     const PpvModelOptions& options = {});
-
-/// The same for options.component at each distance r_i [m] (> 0).
-[[nodiscard]] std::vector<double> falling_weight_ppv(const std::vector<SoilLayer>& profile,
-                                                     const FallingWeightLoad& load,
-                                                     const std::vector<double>& distances_m,
-                                                     const PpvModelOptions& options = {});
-
-/// The band limit falling_weight_ppv uses for this load [Hz].
-[[nodiscard]] double ppv_band_limit_hz(const FallingWeightLoad& load, const PpvModelOptions& options = {});
-
-/// Synthetic measurements: falling_weight_ppv(truth, …) times e^{ε_i}, ε_i ~ N(0, noise²)
-/// independent (multiplicative log-normal noise: ln PPV gets an additive N(0, noise²); noise is
-/// σ of ln PPV, e.g. 0.05 for "5 %"; >= 0, 0 gives the clean model). The draws come from
-/// std::mt19937(seed) through std::normal_distribution, one per observation in their order (so
-/// the first k values do not depend on the observations after them: the vertical rows first,
-/// then the radial ones, give the vertical data of a vertical-only set of the same seed).
-[[nodiscard]] std::vector<double> synthetic_ppv(const std::vector<SoilLayer>& truth,
-                                                const FallingWeightLoad& load,
-                                                const std::vector<PpvObservation>& observations, double noise,
-                                                unsigned seed, const PpvModelOptions& options = {});
-
-/// The same for options.component at each distance, the draws in the order of the distances.
-[[nodiscard]] std::vector<double> synthetic_ppv(const std::vector<SoilLayer>& truth,
-                                                const FallingWeightLoad& load,
-                                                const std::vector<double>& distances_m, double noise,
-                                                unsigned seed, const PpvModelOptions& options = {});
-
-/// The parameters that can be fitted. Modulus and thickness of the top layer are those of
-/// profile[0], the halfspace modulus that of the last layer; layers in between stay fixed.
+/// The parameters that can be fitted. Modulus, thickness and damping ratio of the top layer are
+/// those of profile[0], the halfspace's those of the last layer; layers in between stay fixed.
+/// The damping ratios of the start profile are used as given unless fitted: one factor on all of
+/// them (their ratios kept), or the top layer's and the halfspace's each.
 enum class SoilParameter {
   top_youngs_modulus,        ///< E₁ [Pa]
   top_thickness,             ///< h₁ [m]
   halfspace_youngs_modulus,  ///< E of the halfspace [Pa]
-  damping_ratio              ///< β [-], one value set in every layer
+  damping_factor,            ///< f [-]: every layer's β = f β_start (start value 1)
+  top_damping_ratio,         ///< β₁ [-]
+  halfspace_damping_ratio    ///< β of the halfspace [-]
 };
 
 /// The name of a parameter with its unit suffix, e.g. "top_youngs_modulus_pa".
@@ -327,9 +182,19 @@ struct SoilFitResult {
   int search_evaluations = 0;         ///< of the forward evaluations, those of the initial search
   std::string search_log;             ///< what the initial search did, stage by stage
   double wall_time_s = 0.0;           ///< of the whole fit [s]
-  std::string ceres_message;          ///< Ceres' termination message
-  bool poor_fit = false;              ///< the data are not explained by the model
-  std::string poor_fit_reason;        ///< why (empty when not poor)
+  double band_limit_hz = 0.0;         ///< the model's band limit in the fit [Hz]
+  bool band_automatic = false;        ///< chosen by the model's convergence at the start profile
+  bool band_converged = false;        ///< ... and it converged below the record's band
+  double record_band_hz = 0.0;        ///< the band of the record, the sequence's cap [Hz]
+  std::vector<double> band_sequence_hz;  ///< the band limits tried at the start profile
+  /// At the fitted profile, the largest PPV change of one raise of the band (NaN when the band is
+  /// fixed or already at the record's band); when it reached the tolerance the fit went on once at
+  /// the raised band (band_raised) and this is the change that decided it.
+  double band_check_change = std::numeric_limits<double>::quiet_NaN();
+  bool band_raised = false;
+  std::string ceres_message;    ///< Ceres' termination message
+  bool poor_fit = false;        ///< the data are not explained by the model
+  std::string poor_fit_reason;  ///< why (empty when not poor)
 
   /// A few lines: each parameter with value ± σ (or "not identifiable"), the fit quality (with
   /// the RMS residual of each component when there are several).

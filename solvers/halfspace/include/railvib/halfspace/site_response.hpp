@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 #include <array>
 #include <complex>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -49,6 +50,23 @@ struct ReceiverVelocities {
   double force_energy_above_band = 0.0;
 };
 
+/// How the spectra of a superposition become time histories. The defaults are those of
+/// receiver_velocities: the complex-frequency technique with ε = 1e-4 and an amplification of at
+/// most 100, a raised-cosine taper over the top 20 % of the band, the whole window.
+struct SuperpositionSynthesis {
+  /// ε of time_synthesis.hpp; 1 gives the plain FFT on the real frequency axis (η = 0: the
+  /// response must then decay within the window by the soil's own damping; the settling time
+  /// is multiplied by settling_factor).
+  double wrap_around_suppression = 1e-4;
+  double max_amplification = 100.0;
+  double taper_fraction = 0.2;
+  /// The settling time after the loads' last change, 2 r_max/c_R,min + 0.2 s, times this; >= 1.
+  double settling_factor = 1.0;
+  /// > 0: only the first kept_duration_s of the output are wanted (the amplification bound
+  /// applies there; the window and its padding still hold the settling) [s]; 0: all of it.
+  double kept_duration_s = 0.0;
+};
+
 /// The superposition's velocity spectra at the receivers, evaluated bin by bin up to a band limit
 /// that may be raised (extend_to) without recomputing the bins below it, and synthesised at any
 /// band limit up to the one reached: the frequency grid (the padded length, the decay rate η) does
@@ -60,24 +78,32 @@ class SuperpositionSpectra {
   /// the highest band limit extend_to will accept.
   SuperpositionSpectra(const std::vector<SoilLayer>& profile, const VerticalLoads& loads,
                        const std::vector<Receiver>& receivers, double ceiling_hz,
-                       const WavenumberIntegrationOptions& options = {});
+                       const WavenumberIntegrationOptions& options = {},
+                       const SuperpositionSynthesis& synthesis = {});
 
   /// Evaluates the bins up to `band_limit_hz` (<= the ceiling) not evaluated yet, in parallel.
   void extend_to(double band_limit_hz);
   /// The highest band limit evaluated so far [Hz] (0 before the first extend_to).
   [[nodiscard]] double band_limit_hz() const { return evaluated_hz_; }
   /// The velocities band-limited to `band_limit_hz` (<= band_limit_hz()), with a raised-cosine
-  /// taper over its top 20 %.
-  [[nodiscard]] ReceiverVelocities velocities(double band_limit_hz) const;
+  /// taper over its top 20 % (SuperpositionSynthesis::taper_fraction), each passed through the
+  /// causal filter `filter(ω_c)` when given (e.g. a recorder's; evaluated at ω − iη).
+  [[nodiscard]] ReceiverVelocities velocities(
+      double band_limit_hz,
+      const std::function<std::complex<double>(std::complex<double>)>& filter = nullptr) const;
 
  private:
   [[nodiscard]] SynthesisPlan plan_for(double band_limit_hz) const;
+  /// The output samples kept: the record (preloaded) or the settled window (from rest), at most
+  /// SuperpositionSynthesis::kept_duration_s.
+  [[nodiscard]] std::size_t kept_samples() const;
 
   std::vector<SoilLayer> profile_;
   VerticalLoads::Start start_;
   std::size_t samples_ = 0, receivers_ = 0, sources_ = 0;
   double dt_s_ = 0.0, settling_s_ = 0.0, ceiling_hz_ = 0.0, evaluated_hz_ = 0.0;
   WavenumberIntegrationOptions options_;
+  SuperpositionSynthesis synthesis_;
   std::vector<std::vector<double>> relative_forces_n_;           ///< F_s − F_s(0) (preloaded) or F_s
   std::vector<std::vector<std::complex<double>>> load_spectra_;  ///< [s][k] on the ceiling's bins
   std::vector<std::complex<double>> omega_;                      ///< the ceiling's bins

@@ -48,6 +48,9 @@ struct WavenumberIntegrationOptions {
   double footprint_oversampling = 1.0;
   /// Budget of Gauss–Kronrod panels per frequency; beyond it a NumericalError names the key.
   int max_panels = 50000;
+  /// For a disc of radius a, k_max >= this / a: the disc's shape factor 2J₁(ka)/(ka) and the
+  /// near field of a receiver on the disc need it; >= 1.
+  double disc_kmax_radii = 60.0;
 };
 
 enum class AxisymmetricShape { point, disc };
