@@ -37,8 +37,11 @@ using namespace detail;  // NOLINT(google-build-using-namespace): the model's in
 /// short Levenberg–Marquardt runs of kSearchIterations from the kSearchRefinements best grid points
 /// that are not grid neighbours of each other (from the level-fitted start without a grid).
 constexpr int kThicknessSteps = 5;
-constexpr std::size_t kSearchRefinements = 2;
+constexpr std::size_t kSearchRefinements = 4;
 constexpr int kSearchIterations = 4;
+/// The ends of the search fitted to convergence besides the best: those within this factor of
+/// its Σ r² (the h₁–E₂ valley holds more than one basin, and four short runs do not rank them).
+constexpr double kRivalCostFactor = 3.0;
 
 /// The secant covariance: central-difference steps of kSecantStepSigmas σ_j (the half-width of the
 /// reported ±2σ interval), at most kMaxSecantStep (25 % in a parameter).
@@ -327,10 +330,17 @@ ceres::Solver::Options solver_options(const SoilFitOptions& options, int max_ite
   return solver;
 }
 
-/// The initial guess of fit_soil from the start x with residuals r0 (see soil_fit.hpp,
-/// "Initial guess"). Returns the guess; `log` gets one line per stage.
-Eigen::VectorXd searched_start(PpvResiduals& f, const Eigen::VectorXd& x, const Eigen::VectorXd& r0,
-                               const SoilFitOptions& options, std::string& log) {
+/// One end of the initial search: a point and its Σ r².
+struct SearchEnd {
+  Eigen::VectorXd x;
+  double cost = 0.0;
+};
+
+/// The initial guesses of fit_soil from the start x with residuals r0 (see soil_fit.hpp,
+/// "Initial guess"): the ends of the short Levenberg–Marquardt runs, the best first (the start
+/// itself when none improved on it); `log` gets one line per stage.
+std::vector<SearchEnd> searched_start(PpvResiduals& f, const Eigen::VectorXd& x, const Eigen::VectorXd& r0,
+                                      const SoilFitOptions& options, std::string& log) {
   const std::vector<SoilParameter>& p = f.parameters();
   const auto level = std::find(p.begin(), p.end(), SoilParameter::top_youngs_modulus);
   const bool has_level = level != p.end();
@@ -460,8 +470,7 @@ Eigen::VectorXd searched_start(PpvResiduals& f, const Eigen::VectorXd& x, const 
   std::vector<Eigen::VectorXd> starts;
   for (const Candidate* c : chosen) starts.push_back(c->x);
   if (starts.empty()) starts.push_back(centre);
-  Eigen::VectorXd best = centre;
-  double best_cost = centre_cost;
+  std::vector<SearchEnd> ends;
   const ceres::Solver::Options solver = solver_options(options, kSearchIterations);
   for (const Eigen::VectorXd& s : starts) {
     std::vector<double> y(s.data(), s.data() + s.size());
@@ -471,12 +480,14 @@ Eigen::VectorXd searched_start(PpvResiduals& f, const Eigen::VectorXd& x, const 
     const double cost = 2.0 * summary.final_cost;
     log += fmt::format("LM({}) from Σr² {:.4g} to {:.4g}; ", kSearchIterations, 2.0 * summary.initial_cost,
                        cost);
-    if (summary.termination_type != ceres::FAILURE && cost < best_cost) {
-      best_cost = cost;
-      best = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
+    if (summary.termination_type != ceres::FAILURE && cost < centre_cost) {
+      ends.push_back(
+          {Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())), cost});
     }
   }
-  return best;
+  std::sort(ends.begin(), ends.end(), [](const SearchEnd& a, const SearchEnd& b) { return a.cost < b.cost; });
+  if (ends.empty()) ends.push_back({centre, centre_cost});
+  return ends;
 }
 
 /// Every rule of fit_soil's inputs (all violations, one per line).
@@ -699,17 +710,33 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
   const Eigen::VectorXd x_start = Eigen::Map<const Eigen::VectorXd>(x.data(), ni);
   const Eigen::VectorXd r_start = residuals->residuals_at(x_start);
   result.initial_cost = 0.5 * r_start.squaredNorm();
-  if (options.initial_search) {
-    const Eigen::VectorXd guess = searched_start(*residuals, x_start, r_start, options, result.search_log);
-    for (std::size_t j = 0; j < n; ++j) x[j] = guess[static_cast<Eigen::Index>(j)];
-  }
+  std::vector<SearchEnd> ends = {{x_start, r_start.squaredNorm()}};
+  if (options.initial_search) ends = searched_start(*residuals, x_start, r_start, options, result.search_log);
   result.search_evaluations = residuals->evaluations();
-  for (std::size_t j = 0; j < n; ++j) result.searched.push_back(std::exp(x[j]));
-  LmProblem lm(*residuals, x, options);
-  ceres::Problem& problem = *lm.problem;
+  for (std::size_t j = 0; j < n; ++j)
+    result.searched.push_back(std::exp(ends.front().x[static_cast<Eigen::Index>(j)]));
   const ceres::Solver::Options solver = solver_options(options, options.max_iterations);
   ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
+  // The best end to convergence, then its rivals (within kRivalCostFactor of its Σ r²) too: the
+  // lowest final cost wins.
+  double best_cost = INFINITY;
+  for (const SearchEnd& end : ends) {
+    if (end.cost > kRivalCostFactor * ends.front().cost) break;
+    std::vector<double> y(end.x.data(), end.x.data() + end.x.size());
+    LmProblem trial(*residuals, y, options);
+    ceres::Solver::Summary s;
+    ceres::Solve(solver, trial.problem.get(), &s);
+    if (&end != &ends.front()) {
+      result.search_log += fmt::format("rival from Σr² {:.4g} to {:.4g}; ", end.cost, 2.0 * s.final_cost);
+    }
+    if (s.final_cost < best_cost) {
+      best_cost = s.final_cost;
+      x = y;
+      summary = s;
+    }
+  }
+  LmProblem lm(*residuals, x, options);
+  ceres::Problem& problem = *lm.problem;
   // The band at the fitted profile: one raise must move no PPV by the tolerance or more, or the
   // fit goes on once at the raised band from where it stopped.
   const double raised = 1.5 * result.band_limit_hz;

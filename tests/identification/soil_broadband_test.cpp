@@ -156,13 +156,13 @@ void check_site(const char* name, const std::vector<SoilLayer>& truth, unsigned 
 
 TEST(BroadbandSoilFit, RecoversThePaperSiteFromBroadbandReferenceDataAndTheHundredHertzModelFails) {
   // Measured (seed 4): E₁ −1.2 % ± 1.9 %, h₁ −0.2 % ± 2.6 %, E₂ −0.3 % ± 4.7 % (σ estimated, RMS
-  // 0.037); about 150 forward evaluations, 28 s on two cores.
+  // 0.037); 233 forward evaluations (one rival of the search), 42.5 s on two idle cores.
   check_site("site A (the paper's site, β 0.03), seed 4", broadband_site_a(), 4u);
 }
 
 TEST(BroadbandSoilFit, RecoversASiteWhoseLayerAndHalfspaceDampingDiffer) {
-  // Measured (seed 2): E₁ +1.3 % ± 2.7 %, h₁ +1.3 % ± 2.2 %, E₂ −1.3 % ± 3.1 %; 140 evaluations,
-  // 27 s.
+  // Measured (seed 2): E₁ +1.3 % ± 2.7 %, h₁ +1.3 % ± 2.2 %, E₂ −1.3 % ± 3.1 %; 192 evaluations,
+  // 32.9 s.
   check_site("site B (β 0.05 over 0.01), seed 2", broadband_site_b(), 2u);
 }
 

@@ -164,11 +164,11 @@ TEST(SoilFitCoverage, BroadbandDataOfTheReferenceTwoSigmaIntervalsContainTheTrut
   // criterion), of σ estimated (t with m − n = 5: P(|t₅| ≤ 2) = 0.898) at ≥ 14 (P(≤ 13) = 0.27 %
   // for a correct linearisation), and the 5/10/10 % bounds at ≥ 17. Two sites: A, the paper's
   // site with β = 0.03, and B, with β = 0.05 in the layer over 0.01 in the halfspace.
-  // Measured (2026-12-22): NOT MET. Site A: bounds 13 of 20, ±2σ with σ known E₁ 17, h₁ 14,
-  // E₂ 17, with σ estimated 14, 13, 15; site B: 16; 18, 14, 16; 15, 14, 14; 24–78 s per fit. Most
-  // misses are the initial search's: in A seeds 6, 10, 13 and B seed 18 the fit ends in a second
-  // basin of the h₁–E₂ valley where a fit started at the truth finds a lower cost (docs/theory.md,
-  // "Broadband data of an independent model").
+  // Measured (2026-12-22): not met on site A. Site A: bounds 15 of 20, ±2σ with σ known E₁ 18,
+  // h₁ 16, E₂ 19, with σ estimated 14, 15, 16; site B: 19; 19, 17, 18; 16, 17, 14; 185–290
+  // evaluations, 60–140 s per fit with two fits sharing the two cores. The misses: A seed 13 ends in
+  // a second basin of the h₁–E₂ valley (h₁ +13 %, E₂ +71 %), the others in the ripples of the
+  // truth's basin with too small a σ(h₁) (docs/theory.md, "Broadband data of an independent model").
   constexpr int kDraws = 20;
   constexpr int kMinimumKnownSigma = 17;
   constexpr int kMinimumEstimatedSigma = 14;

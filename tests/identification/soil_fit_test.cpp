@@ -386,8 +386,8 @@ TEST(SoilFit, ReportsParametersTheDataCannotDetermine) {
   // halfspace, and the three parameters come out correlated beyond 0.95 (measured 0.99–1.00) with
   // σ(E₂)/E₂ = 169 % at the minimum.
   // (2) A 60 m thick top layer and distances up to 30 m: fitting E₁ and h₁, the data do not see
-  // the bottom of the layer (measured σ(h₁)/h₁ = 192 % at the minimum, 50 % over ±25 %); E₁ stays
-  // identifiable (σ 2.4 %).
+  // the bottom of the layer (measured σ(h₁)/h₁ = 173 % at the minimum, 202 % over the secant); E₁
+  // stays identifiable (σ 2.4 %).
   const FallingWeightLoad load;
   {
     const std::vector<double> near = {2.0, 3.0, 4.0};
@@ -407,6 +407,10 @@ TEST(SoilFit, ReportsParametersTheDataCannotDetermine) {
     start[0].youngs_modulus_pa *= 1.4;
     SoilFitOptions options = fit_options();
     options.parameters = {SoilParameter::top_youngs_modulus, SoilParameter::top_thickness};
+    // From the start itself: the search's rivals find a second minimum at h₁ = 11.1 m that fits
+    // these data better (Σr² 0.0152 against 0.0199 in the flat region; the limit of soil_fit.hpp),
+    // and this case is about the report of a flat direction.
+    options.initial_search = false;
     const auto data = synthetic_ppv(truth, load, kDistances_m, kNoise, 1u, band_options());
     const SoilFitResult r = fit_soil(start, load, kDistances_m, data, options);
     print_fit("a 60 m top layer, fitting E1 and h1:", r);

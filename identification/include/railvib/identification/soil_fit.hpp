@@ -33,12 +33,17 @@
 //   2. a grid of the start values of the other parameters: h₁ × 2^(k/5), |k| ≤ 5 (15 % steps over a
 //      factor 2 each way), E₂ × 2^(k/2), |k| ≤ 2, β × {0.5, 1, 2}, with E₁ corrected at every point
 //      by the linearised level shift −J_E·r/J_E·J_E (55 evaluations for E₁, h₁, E₂);
-//   3. Levenberg–Marquardt of 4 iterations from the 2 best grid points that are not grid
+//   3. Levenberg–Marquardt of 4 iterations from the 4 best grid points that are not grid
 //      neighbours; the best end is the initial guess (SoilFitResult::searched, search_log).
-// Then Levenberg–Marquardt to convergence. Measured on the paper's site with 5 % noise (20 draws):
+// Then Levenberg–Marquardt to convergence from the best end and from every other end within a
+// factor 3 of its Σ r² (rivals), the lowest final cost winning: the h₁–E₂ valley holds more than
+// one basin, and four iterations do not rank them (on broadband data of 8 vertical PPV values, a
+// fit from the best end stopped in a second basin at h₁ +15 %, E₂ +62 % with Σr² 0.0039, its
+// rival reached the truth's basin at 0.0020: soil_coverage_test.cpp). Measured with the 2 best
+// grid points and no rivals, on the paper's site with 5 % noise (20 draws, 100 Hz band):
 // 132–243 evaluations in all, 90–110 of them in the search, for the vertical PPV; 126–171 for the
-// vertical and the radial (the same cost per evaluation); 10 s on two cores, 13–60 s when they
-// are shared with other jobs.
+// vertical and the radial (the same cost per evaluation); the 2 more grid points cost about 40
+// evaluations, a rival 30–120.
 //
 // Covariance and diagnostics. The covariance of x is ceres::Covariance's (JᵀJ)⁻¹ (dense SVD)
 // scaled by s² = 2·cost/(m − n) = Σ r_i²/(m − n) when σ is not known (unscaled when it is);
@@ -58,10 +63,9 @@
 // known) when the RMS residual exceeds max_rms_residual_ln.
 //
 // Limits. The covariance is local: a second minimum that fits as well (possible with 7 PPV
-// values; e.g. a 30 m top layer was fitted as 11.7 ± 1.2 m) is not detected. Nor is a better
-// minimum the search missed: on broadband data of 8 vertical PPV values (soil_coverage_test.cpp)
-// the fit ended in a second basin of the h₁–E₂ valley (h₁ +13 to +28 %, E₂ +60 to +118 %) in 4 of
-// 40 draws where a fit started at the truth found a lower cost. Seven PPV values
+// values; e.g. a 30 m top layer was fitted as 11.7 ± 1.2 m) is not detected, nor a better minimum
+// the search missed (on broadband data of 8 vertical PPV values, 1 of 40 draws ended in a second
+// basin: soil_coverage_test.cpp). Seven PPV values
 // say little about the layering: a two-layer fit of three-layer data can leave an RMS of only
 // 0.03–0.10 (measured), so the poor-fit test needs σ (repeated drops give it). The model is linear
 // elastic with hysteretic damping (the soil under a falling weight is often mildly non-linear near
