@@ -18,6 +18,35 @@ namespace railvib::halfspace {
 namespace {
 
 using Complex = std::complex<double>;
+
+/// `count` random wavenumbers up to 150 rad/m (ascending) with random complex coefficients in
+/// [−0.5, 0.5]² for the orders 0, 1 and 2, from std::mt19937(seed); l1 gets Σ|c| of all three.
+BesselSumTerms random_terms(unsigned seed, int count, double& l1) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  BesselSumTerms terms;
+  for (int i = 0; i < count; ++i) terms.wavenumber_rad_per_m.push_back(150.0 * unit(random));
+  std::sort(terms.wavenumber_rad_per_m.begin(), terms.wavenumber_rad_per_m.end());
+  terms.order = {0, 1, 2};
+  l1 = 0.0;
+  for (int q = 0; q < 3; ++q) {
+    std::vector<Complex> c;
+    for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i) {
+      c.emplace_back(unit(random) - 0.5, unit(random) - 0.5);
+      l1 += std::abs(c.back());
+    }
+    terms.coefficients.push_back(c);
+  }
+  return terms;
+}
+
+/// Σ_n c_qn J_order(k_n r) by glibc's jn, term by term.
+Complex direct_sum(const BesselSumTerms& terms, std::size_t q, double r) {
+  Complex sum = 0.0;
+  for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i)
+    sum += terms.coefficients[q][i] * ::jn(terms.order[q], terms.wavenumber_rad_per_m[i] * r);
+  return sum;
+}
 using railvib::halfspace::test::soil;
 
 TEST(BesselSums, FastBesselFunctionsMatchGlibcWithinFourTimesTenToTheMinusFourteenOfTheEnvelope) {
@@ -43,36 +72,16 @@ TEST(BesselSums, FastBesselFunctionsMatchGlibcWithinFourTimesTenToTheMinusFourte
 TEST(BesselSums, UniformSumsEqualTheDirectSumsOfGlibcBesselFunctions) {
   // 3000 random wavenumbers up to 150 rad/m and complex coefficients, 2500 distances up to 40 m
   // (x up to 6000, phases advanced 64 steps between restarts): orders 0, 1 and 2.
-  std::mt19937 random(11);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  BesselSumTerms terms;
-  for (int i = 0; i < 3000; ++i) terms.wavenumber_rad_per_m.push_back(150.0 * unit(random));
-  std::sort(terms.wavenumber_rad_per_m.begin(), terms.wavenumber_rad_per_m.end());
-  terms.order = {0, 1, 2};
   double l1 = 0.0;
-  for (int q = 0; q < 3; ++q) {
-    std::vector<Complex> c;
-    for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i) {
-      c.emplace_back(unit(random) - 0.5, unit(random) - 0.5);
-      l1 += std::abs(c.back());
-    }
-    terms.coefficients.push_back(c);
-  }
+  const BesselSumTerms terms = random_terms(11u, 3000, l1);
   const double h = 0.016;
   const std::size_t count = 2500;
   const auto sums = uniform_bessel_sums(terms, h, count);
   double worst = 0.0;
   for (std::size_t j = 0; j < count; j += 7) {
     const double r = static_cast<double>(j) * h;
-    Complex direct[3] = {0.0, 0.0, 0.0};
-    for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i) {
-      const double x = terms.wavenumber_rad_per_m[i] * r;
-      direct[0] += terms.coefficients[0][i] * ::j0(x);
-      direct[1] += terms.coefficients[1][i] * ::j1(x);
-      direct[2] += terms.coefficients[2][i] * ::jn(2, x);
-    }
-    for (int q = 0; q < 3; ++q)
-      worst = std::max(worst, std::abs(sums[j][static_cast<std::size_t>(q)] - direct[q]));
+    for (std::size_t q = 0; q < 3; ++q)
+      worst = std::max(worst, std::abs(sums[j][q] - direct_sum(terms, q, r)));
   }
   // Relative to Σ|c_n| of one sum: the rounding of 3000 terms, far below the 1e-7 of the
   // wavenumber integration.
@@ -85,38 +94,17 @@ TEST(BesselSums, UniformSumsEqualTheDirectSumsOfGlibcBesselFunctions) {
 TEST(BesselSums, SumsAtSingleDistancesEqualTheDirectSumsOfGlibcBesselFunctions) {
   // The same terms as above at irregular distances, 0 included, up to k r = 6000 (the vectorised
   // sine and cosine there): within the rounding of the sums.
-  std::mt19937 random(13);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  BesselSumTerms terms;
-  for (int i = 0; i < 2000; ++i) terms.wavenumber_rad_per_m.push_back(150.0 * unit(random));
-  std::sort(terms.wavenumber_rad_per_m.begin(), terms.wavenumber_rad_per_m.end());
-  terms.order = {0, 1, 2};
   double l1 = 0.0;
-  for (int q = 0; q < 3; ++q) {
-    std::vector<Complex> c;
-    for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i) {
-      c.emplace_back(unit(random) - 0.5, unit(random) - 0.5);
-      l1 += std::abs(c.back());
-    }
-    terms.coefficients.push_back(c);
-  }
+  const BesselSumTerms terms = random_terms(13u, 2000, l1);
   const PointBesselSums sums(terms);
   double worst = 0.0;
   for (double r : {0.0, 1e-3, 0.05, 0.3, 1.7, 4.0, 11.3, 39.9}) {
     const auto fast = sums.at(r);
-    for (int q = 0; q < 3; ++q) {
-      Complex direct = 0.0;
-      for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i)
-        direct += terms.coefficients[q][i] * ::jn(terms.order[q], terms.wavenumber_rad_per_m[i] * r);
-      worst = std::max(worst, std::abs(fast[static_cast<std::size_t>(q)] - direct));
-    }
+    for (std::size_t q = 0; q < 3; ++q) worst = std::max(worst, std::abs(fast[q] - direct_sum(terms, q, r)));
   }
   EXPECT_LT(worst / (l1 / 3.0), 1e-13);
   // Control: 0.1 % farther gives a far larger difference.
-  Complex direct = 0.0;
-  for (std::size_t i = 0; i < terms.wavenumber_rad_per_m.size(); ++i)
-    direct += terms.coefficients[0][i] * ::j0(terms.wavenumber_rad_per_m[i] * 11.3 * 1.001);
-  EXPECT_GT(std::abs(sums.at(11.3)[0] - direct) / (l1 / 3.0), 1e-5);
+  EXPECT_GT(std::abs(sums.at(11.3)[0] - direct_sum(terms, 0, 11.3 * 1.001)) / (l1 / 3.0), 1e-5);
 }
 
 TEST(BesselSums, RingTablesOnAGridEqualTheRingIntegralsOneDistanceAtATime) {
