@@ -42,11 +42,26 @@ constexpr int kSearchIterations = 4;
 /// The ends of the search fitted to convergence besides the best: those within this factor of
 /// its Σ r² (the h₁–E₂ valley holds more than one basin, and four short runs do not rank them).
 constexpr double kRivalCostFactor = 3.0;
+/// A rival that starts within this distance (max norm in x = ln p: 2 % in every parameter) of the
+/// end of a fit already made is that fit's basin; it is not fitted again.
+constexpr double kSamePointLn = 0.02;
 
 /// The secant covariance: central-difference steps of kSecantStepSigmas σ_j (the half-width of the
 /// reported ±2σ interval), at most kMaxSecantStep (25 % in a parameter).
 constexpr double kSecantStepSigmas = 2.0;
 constexpr double kMaxSecantStep = 0.25;
+/// The profile of the cost (profile_intervals): probes per side, Gauss–Newton steps of the other
+/// parameters per probe, the largest growth of the probe's distance from one probe to the next,
+/// and the fall of Σ r² below the minimum, as a fraction of the interval's threshold, that counts
+/// as a better minimum (and restarts the fit from there, at most kProfileRestarts times).
+constexpr int kProfileProbes = 3;
+constexpr int kProfileIterations = 3;
+constexpr double kProfileGrowth = 2.0;
+constexpr double kBetterMinimumFraction = 0.05;
+constexpr int kProfileRestarts = 2;
+/// The rise of Σ r² that bounds the reported interval, in units of σ² (s² when σ is estimated):
+/// Δχ² = 4, the ±2σ interval of one parameter in the linear case.
+constexpr double kProfileDeltaChiSquare = 4.0;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -207,7 +222,8 @@ class PpvResiduals final : public ceres::CostFunction {
             plus[static_cast<Eigen::Index>(j)] += steps_[j];
             minus[static_cast<Eigen::Index>(j)] -= steps_[j];
             jacobian_.col(static_cast<Eigen::Index>(j)) =
-                (residuals_at(plus) - residuals_at(minus)) / (2.0 * steps_[j]);
+                one_sided_ ? Eigen::VectorXd((residuals_at(plus) - last_residuals_) / steps_[j])
+                           : Eigen::VectorXd((residuals_at(plus) - residuals_at(minus)) / (2.0 * steps_[j]));
           }
           jacobian_x_ = x;
           jacobian_residuals_ = last_residuals_;
@@ -257,6 +273,13 @@ class PpvResiduals final : public ceres::CostFunction {
     jacobian_x_.resize(0);
   }
 
+  /// One-sided differences (r(x + h e_j) − r(x))/h, n + 1 evaluations for a Jacobian instead of
+  /// 2n + 1, at a truncation error of O(h) (the initial search's short runs); false: central.
+  void set_one_sided(bool one_sided) {
+    one_sided_ = one_sided;
+    jacobian_x_.resize(0);
+  }
+
   /// r(x) by one forward evaluation (no cache).
   [[nodiscard]] Eigen::VectorXd residuals_at(const Eigen::VectorXd& x) const {
     const auto start = Clock::now();
@@ -284,6 +307,7 @@ class PpvResiduals final : public ceres::CostFunction {
   PpvModelOptions model_;
   double scale_ = 1.0;
   std::vector<double> steps_;  ///< central-difference step of each x_j
+  bool one_sided_ = false;
   // Cache and statistics (Ceres calls Evaluate from one thread: num_threads = 1): the last point
   // evaluated and the last point with a Jacobian.
   mutable Eigen::VectorXd last_x_, last_residuals_;
@@ -472,6 +496,7 @@ std::vector<SearchEnd> searched_start(PpvResiduals& f, const Eigen::VectorXd& x,
   if (starts.empty()) starts.push_back(centre);
   std::vector<SearchEnd> ends;
   const ceres::Solver::Options solver = solver_options(options, kSearchIterations);
+  f.set_one_sided(true);  // a short run needs only the direction
   for (const Eigen::VectorXd& s : starts) {
     std::vector<double> y(s.data(), s.data() + s.size());
     LmProblem problem(f, y, options);
@@ -485,9 +510,103 @@ std::vector<SearchEnd> searched_start(PpvResiduals& f, const Eigen::VectorXd& x,
           {Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())), cost});
     }
   }
+  f.set_one_sided(false);
   std::sort(ends.begin(), ends.end(), [](const SearchEnd& a, const SearchEnd& b) { return a.cost < b.cost; });
   if (ends.empty()) ends.push_back({centre, centre_cost});
   return ends;
+}
+
+/// The profile of the cost beyond the covariance's ±2σ interval (soil_fit.hpp, "Profile").
+struct ProfileOutcome {
+  std::vector<double> lower, upper;  ///< half-widths in ln p_j of the profile's interval
+  std::optional<SearchEnd> better;   ///< a point of lower Σ r² than the minimum, if one was met
+};
+
+/// Probes the profile S_j(t) = min over the other x of Σ r² at x_j = x̂_j ± t from t = 2σ_j out:
+/// the others start at their conditional shift t C_kj / C_jj and take kProfileIterations
+/// Gauss–Newton steps with the Jacobian of the minimum (one evaluation each, kept while Σ r²
+/// falls); while S_j − S_min stays below `threshold` (Δχ² = 4 in the units of σ²) the next probe
+/// goes to the quadratic extrapolation t √(threshold/ΔS), at most kProfileGrowth t. The half-width
+/// is the last extrapolation, at least 2σ_j, at most the distance to the bound.
+ProfileOutcome profile_intervals(PpvResiduals& f, const Eigen::VectorXd& x_hat, double cost_hat,
+                                 const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& covariance,
+                                 double threshold, const SoilFitOptions& options) {
+  const auto n = x_hat.size();
+  ProfileOutcome out;
+  out.lower.assign(static_cast<std::size_t>(n), 0.0);
+  out.upper.assign(static_cast<std::size_t>(n), 0.0);
+  std::vector<std::pair<double, double>> bounds;
+  for (const SoilParameter p : f.parameters()) {
+    const auto [lo, hi] = parameter_bounds(options, p, f.start_profile());
+    bounds.emplace_back(std::log(lo), std::log(hi));
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {
+    std::vector<Eigen::Index> others;
+    for (Eigen::Index k = 0; k < n; ++k)
+      if (k != j) others.push_back(k);
+    Eigen::MatrixXd jn(jacobian.rows(), static_cast<Eigen::Index>(others.size()));
+    for (std::size_t k = 0; k < others.size(); ++k)
+      jn.col(static_cast<Eigen::Index>(k)) = jacobian.col(others[k]);
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> solve(jn);
+    const double sigma = std::sqrt(std::max(0.0, covariance(j, j)));
+    for (const double side : {-1.0, 1.0}) {
+      const double room = side < 0 ? x_hat[j] - bounds[static_cast<std::size_t>(j)].first
+                                   : bounds[static_cast<std::size_t>(j)].second - x_hat[j];
+      double t = std::min(2.0 * sigma, room), half = t;
+      double t_before = 0.0, q_before = 0.0;  // the probe before and its √ΔS
+      for (int probe = 0; probe < kProfileProbes && t > 0.0; ++probe) {
+        Eigen::VectorXd y = x_hat + side * t * covariance.col(j) / covariance(j, j);
+        y[j] = x_hat[j] + side * t;
+        for (Eigen::Index k = 0; k < n; ++k) {
+          y[k] = std::clamp(y[k], bounds[static_cast<std::size_t>(k)].first,
+                            bounds[static_cast<std::size_t>(k)].second);
+        }
+        Eigen::VectorXd r;
+        try {
+          r = f.residuals_at(y);
+        } catch (const NumericalError&) {
+          break;
+        }
+        for (int it = 0; it < kProfileIterations && !others.empty(); ++it) {
+          const Eigen::VectorXd step = solve.solve(-r);
+          Eigen::VectorXd z = y;
+          for (std::size_t k = 0; k < others.size(); ++k) {
+            const Eigen::Index o = others[k];
+            z[o] = std::clamp(z[o] + step[static_cast<Eigen::Index>(k)],
+                              bounds[static_cast<std::size_t>(o)].first,
+                              bounds[static_cast<std::size_t>(o)].second);
+          }
+          try {
+            const Eigen::VectorXd rz = f.residuals_at(z);
+            if (!(rz.squaredNorm() < r.squaredNorm())) break;
+            y = z;
+            r = rz;
+          } catch (const NumericalError&) {
+            break;
+          }
+        }
+        const double rise = r.squaredNorm() - cost_hat;
+        if (rise < -kBetterMinimumFraction * threshold) {
+          out.better = SearchEnd{y, r.squaredNorm()};
+          return out;
+        }
+        const double q = std::sqrt(std::max(0.0, rise)), q_limit = std::sqrt(threshold);
+        if (rise >= threshold) {  // √ΔS linear between the probes
+          half = t_before + (t - t_before) * (q_limit - q_before) / (q - q_before);
+          break;
+        }
+        const double next = rise > 0.0 ? std::min(t * q_limit / q, kProfileGrowth * t) : kProfileGrowth * t;
+        half = std::min(next, room);
+        if (half >= room) break;
+        t_before = t;
+        q_before = q;
+        t = half;
+      }
+      (side < 0 ? out.lower : out.upper)[static_cast<std::size_t>(j)] =
+          std::max(half, std::min(2.0 * sigma, room));
+    }
+  }
+  return out;
 }
 
 /// Every rule of fit_soil's inputs (all violations, one per line).
@@ -633,8 +752,12 @@ std::string SoilFitResult::brief_report() const {
   std::ostringstream out;
   for (std::size_t j = 0; j < names.size(); ++j) {
     out << fmt::format("  {:<28} {:12.5g} (start {:.5g})", names[j], value[j], initial[j]);
-    out << fmt::format(" ± {:.3g} ({:.1f} %){}\n", standard_deviation[j], 100.0 * log_standard_deviation[j],
-                       identifiable[j] ? "" : "  NOT IDENTIFIABLE");
+    out << fmt::format(" ± {:.3g} ({:.1f} %)", standard_deviation[j], 100.0 * log_standard_deviation[j]);
+    if (j < profile_lower_ln.size()) {
+      out << fmt::format("; profile at Δχ² = 4: {:.5g} to {:.5g}", value[j] * std::exp(-profile_lower_ln[j]),
+                         value[j] * std::exp(profile_upper_ln[j]));
+    }
+    out << (identifiable[j] ? "\n" : "  NOT IDENTIFIABLE\n");
   }
   if (!identifiability_message.empty()) out << "  " << identifiability_message << "\n";
   out << fmt::format(
@@ -661,9 +784,10 @@ std::string SoilFitResult::brief_report() const {
     out << "\n";
   }
   out << fmt::format(
-      "  {} iterations, {} forward evaluations ({} in the initial search) of {:.3f} s, {:.2f} s in all; "
-      "Ceres: {}\n",
-      iterations, forward_evaluations, search_evaluations, forward_evaluation_s, wall_time_s, ceres_message);
+      "  {} iterations, {} forward evaluations ({} in the initial search, {} in the profile) of {:.3f} s, "
+      "{:.2f} s in all; Ceres: {}\n",
+      iterations, forward_evaluations, search_evaluations, profile_evaluations, forward_evaluation_s,
+      wall_time_s, ceres_message);
   if (poor_fit) out << "  POOR FIT: " << poor_fit_reason << "\n";
   return out.str();
 }
@@ -676,25 +800,13 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
   return fit_soil(start, load, observations, ppv_m_per_s, options);
 }
 
-SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightLoad& load,
-                       const std::vector<PpvObservation>& observations,
-                       const std::vector<double>& ppv_m_per_s, const SoilFitOptions& options) {
-  throw_if(fit_violations(start, load, observations, ppv_m_per_s, options, RowNames::observations),
-           "fit_soil");
-  const auto clock_start = Clock::now();
-  const std::size_t n = options.parameters.size(), m = observations.size();
-  const auto ni = static_cast<Eigen::Index>(n);
+namespace {
 
-  SoilFitResult result;
-  std::vector<double> x(n);
-  for (std::size_t j = 0; j < n; ++j) {
-    result.names.push_back(parameter_name(options.parameters[j]));
-    result.initial.push_back(parameter_value(start, options.parameters[j]));
-    x[j] = std::log(result.initial[j]);
-  }
-
-  // The model's band for the whole fit: fixed by the options, or the one it converges at for the
-  // start profile.
+/// fit_soil's phase 1, the model's band for the whole fit: fixed by the options, or the one it
+/// converges at for the start profile (recorded in `result`).
+SoilFitOptions options_at_band(const std::vector<SoilLayer>& start, const FallingWeightLoad& load,
+                               const std::vector<PpvObservation>& observations, const SoilFitOptions& options,
+                               SoilFitResult& result) {
   SoilFitOptions fit_options = options;
   result.record_band_hz = record_band_hz(load, options.model);
   result.band_automatic = !(options.model.band_limit_hz > 0.0);
@@ -705,72 +817,85 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
     for (const PpvBandStep& step : band.sequence) result.band_sequence_hz.push_back(step.band_limit_hz);
   }
   result.band_limit_hz = fit_options.model.band_limit_hz;
-  PpvResiduals cost_function(start, load, observations, ppv_m_per_s, fit_options);
-  PpvResiduals* residuals = &cost_function;
-  const Eigen::VectorXd x_start = Eigen::Map<const Eigen::VectorXd>(x.data(), ni);
-  const Eigen::VectorXd r_start = residuals->residuals_at(x_start);
-  result.initial_cost = 0.5 * r_start.squaredNorm();
-  std::vector<SearchEnd> ends = {{x_start, r_start.squaredNorm()}};
-  if (options.initial_search) ends = searched_start(*residuals, x_start, r_start, options, result.search_log);
-  result.search_evaluations = residuals->evaluations();
-  for (std::size_t j = 0; j < n; ++j)
-    result.searched.push_back(std::exp(ends.front().x[static_cast<Eigen::Index>(j)]));
-  const ceres::Solver::Options solver = solver_options(options, options.max_iterations);
+  return fit_options;
+}
+
+/// Phase 3: the best end of the search to convergence, then its rivals (within kRivalCostFactor of
+/// its Σ r², not at the end of a fit already made); the lowest final cost wins, into x.
+ceres::Solver::Summary converge_ends(PpvResiduals& residuals, const std::vector<SearchEnd>& ends,
+                                     const SoilFitOptions& options, const ceres::Solver::Options& solver,
+                                     std::vector<double>& x, std::string& log) {
   ceres::Solver::Summary summary;
-  // The best end to convergence, then its rivals (within kRivalCostFactor of its Σ r²) too: the
-  // lowest final cost wins.
   double best_cost = INFINITY;
+  std::vector<Eigen::VectorXd> finals;  // the ends of the fits so far
   for (const SearchEnd& end : ends) {
     if (end.cost > kRivalCostFactor * ends.front().cost) break;
+    const bool reached = std::any_of(finals.begin(), finals.end(), [&](const Eigen::VectorXd& e) {
+      return (e - end.x).lpNorm<Eigen::Infinity>() < kSamePointLn;
+    });
+    if (reached) {
+      log += fmt::format("rival from Σr² {:.4g} at the end of a fit; ", end.cost);
+      continue;
+    }
     std::vector<double> y(end.x.data(), end.x.data() + end.x.size());
-    LmProblem trial(*residuals, y, options);
+    LmProblem trial(residuals, y, options);
     ceres::Solver::Summary s;
     ceres::Solve(solver, trial.problem.get(), &s);
-    if (&end != &ends.front()) {
-      result.search_log += fmt::format("rival from Σr² {:.4g} to {:.4g}; ", end.cost, 2.0 * s.final_cost);
-    }
+    if (&end != &ends.front())
+      log += fmt::format("rival from Σr² {:.4g} to {:.4g}; ", end.cost, 2.0 * s.final_cost);
+    finals.push_back(Eigen::Map<const Eigen::VectorXd>(y.data(), end.x.size()));
     if (s.final_cost < best_cost) {
       best_cost = s.final_cost;
       x = y;
       summary = s;
     }
   }
-  LmProblem lm(*residuals, x, options);
-  ceres::Problem& problem = *lm.problem;
-  // The band at the fitted profile: one raise must move no PPV by the tolerance or more, or the
-  // fit goes on once at the raised band from where it stopped.
-  const double raised = 1.5 * result.band_limit_hz;
-  if (result.band_automatic && raised <= result.record_band_hz * (1.0 + 1e-12)) {
-    const Eigen::VectorXd x_fitted = Eigen::Map<const Eigen::VectorXd>(x.data(), ni);
-    const auto steps = falling_weight_ppv_at_bands(residuals->profile_at(x_fitted), load, observations,
-                                                   {result.band_limit_hz, raised}, options.model);
-    result.band_check_change = steps.back().largest_change;
-    if (!(result.band_check_change < options.model.band_ppv_tolerance)) {
-      result.band_raised = true;
-      result.band_limit_hz = raised;
-      residuals->set_band_limit_hz(raised);
-      ceres::Solve(solver, &problem, &summary);
-    }
-  }
+  return summary;
+}
 
+/// Phase 4, the band at the fitted profile: one raise by 1.5 must move no PPV by the tolerance or
+/// more, or the fit goes on once at the raised band from where it stopped.
+void check_band_at_fit(PpvResiduals& residuals, const FallingWeightLoad& load,
+                       const std::vector<PpvObservation>& observations, const SoilFitOptions& options,
+                       const ceres::Solver::Options& solver, ceres::Problem& problem, std::vector<double>& x,
+                       ceres::Solver::Summary& summary, SoilFitResult& result) {
+  const double raised = 1.5 * result.band_limit_hz;
+  if (!result.band_automatic || raised > result.record_band_hz * (1.0 + 1e-12)) return;
+  const Eigen::VectorXd x_fitted =
+      Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
+  const auto steps = falling_weight_ppv_at_bands(residuals.profile_at(x_fitted), load, observations,
+                                                 {result.band_limit_hz, raised}, options.model);
+  result.band_check_change = steps.back().largest_change;
+  if (!(result.band_check_change < options.model.band_ppv_tolerance)) {
+    result.band_raised = true;
+    result.band_limit_hz = raised;
+    residuals.set_band_limit_hz(raised);
+    ceres::Solve(solver, &problem, &summary);
+  }
+}
+
+/// Phase 5a: the solution x of `summary` in `result` (values, profile, residuals and their RMS;
+/// the residuals are cached, no new forward evaluation). False when they cannot be evaluated.
+bool record_solution(PpvResiduals& residuals, const std::vector<double>& x,
+                     const ceres::Solver::Summary& summary, const std::vector<PpvObservation>& observations,
+                     const std::vector<double>& ppv_m_per_s, double sigma, SoilFitResult& result) {
+  const std::size_t m = observations.size();
   result.cost = summary.final_cost;
   result.iterations = static_cast<int>(summary.iterations.size()) - 1;
   result.ceres_message = summary.message;
-  if (!residuals->last_failure().empty())
-    result.ceres_message += " (last model failure: " + residuals->last_failure() + ")";
+  if (!residuals.last_failure().empty())
+    result.ceres_message += " (last model failure: " + residuals.last_failure() + ")";
   result.converged = summary.termination_type == ceres::CONVERGENCE;
-  for (std::size_t j = 0; j < n; ++j) result.value.push_back(std::exp(x[j]));
-  Eigen::VectorXd x_final = Eigen::Map<const Eigen::VectorXd>(x.data(), ni);
-  result.profile = residuals->profile_at(x_final);
-
-  const bool sigma_known = options.noise_sigma_ln > 0.0;
-  const double sigma = sigma_known ? options.noise_sigma_ln : 1.0;
-
-  // The residuals at the solution (cached: no new forward evaluation).
+  result.value.clear();
+  for (double xj : x) result.value.push_back(std::exp(xj));
+  result.profile =
+      residuals.profile_at(Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size())));
   result.observations = observations;
+  result.residual_ln.clear();
+  result.model_ppv_m_per_s.clear();
   std::vector<double> r(m);
   const double* parameter_blocks[] = {x.data()};
-  const bool evaluated = residuals->Evaluate(parameter_blocks, r.data(), nullptr);
+  const bool evaluated = residuals.Evaluate(parameter_blocks, r.data(), nullptr);
   double sum_squares = 0.0;
   for (std::size_t i = 0; i < m; ++i) {
     result.residual_ln.push_back(sigma * r[i]);
@@ -779,14 +904,29 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
   }
   result.rms_residual_ln = std::sqrt(sum_squares / static_cast<double>(m));
   result.rms_residual_db = 20.0 / std::numbers::ln10 * result.rms_residual_ln;
+  return evaluated;
+}
 
-  // Covariance of x: (JᵀJ)⁻¹ from Ceres, times s² = 2·cost/(m − n) when σ is not known; first
-  // with the Jacobian of the fit, then (secant_covariance) with steps of 2σ_j.
-  result.noise_variance_scale = sigma_known ? 1.0 : 2.0 * result.cost / static_cast<double>(m - n);
+/// The covariance passes at the solution: `local` from the fit's Jacobian, `secant` from steps of
+/// 2σ_j of the first (SoilFitOptions::secant_covariance); `jacobian` is the last pass's.
+struct CovariancePasses {
+  std::optional<Eigen::MatrixXd> local, secant;
+  Eigen::MatrixXd jacobian;
+  [[nodiscard]] const Eigen::MatrixXd& reported() const { return secant ? *secant : *local; }
+};
+
+/// Phase 5b: the covariance of x, (JᵀJ)⁻¹ from Ceres (dense SVD) times s² = noise_variance_scale;
+/// result.reciprocal_condition is the smaller of both passes', local_log_standard_deviation the first's σ.
+CovariancePasses covariance_passes(PpvResiduals& residuals, std::vector<double>& x, ceres::Problem& problem,
+                                   const SoilFitOptions& options, SoilFitResult& result) {
+  const std::size_t n = x.size(), m = result.observations.size();
+  const auto ni = static_cast<Eigen::Index>(n);
+  CovariancePasses passes;
+  const double* parameter_blocks[] = {x.data()};
   const auto covariance_now = [&]() -> std::optional<Eigen::MatrixXd> {
     std::vector<double> jacobian_row_major(m * n), rr(m);
     double* jacobian_blocks[] = {jacobian_row_major.data()};
-    if (!residuals->Evaluate(parameter_blocks, rr.data(), jacobian_blocks)) return std::nullopt;
+    if (!residuals.Evaluate(parameter_blocks, rr.data(), jacobian_blocks)) return std::nullopt;
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac(
         jacobian_row_major.data(), static_cast<Eigen::Index>(m), ni);
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(jac.transpose() * jac);
@@ -794,6 +934,7 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
     result.reciprocal_condition =
         largest > 0.0 ? std::max(0.0, eigen.eigenvalues().minCoeff()) / largest : 0.0;
     if (!(result.reciprocal_condition >= options.min_reciprocal_condition)) return std::nullopt;
+    passes.jacobian = jac;
     ceres::Covariance::Options covariance_options;
     covariance_options.algorithm_type = ceres::DENSE_SVD;
     covariance_options.min_reciprocal_condition_number = options.min_reciprocal_condition;
@@ -805,54 +946,71 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
     covariance.GetCovarianceBlock(x.data(), x.data(), c.data());
     return Eigen::MatrixXd(c * result.noise_variance_scale);
   };
-  // The first pass (the fit's Jacobian), then the secant (steps of 2σ_j of the first pass).
-  std::optional<Eigen::MatrixXd> local, secant;
-  if (evaluated) local = covariance_now();
-  double reciprocal_condition = result.reciprocal_condition;
-  if (local) {
+  residuals.set_steps(std::vector<double>(n, options.derivative_step_ln));
+  result.local_log_standard_deviation.clear();
+  passes.local = covariance_now();
+  const double reciprocal_condition = result.reciprocal_condition;
+  if (passes.local) {
     for (Eigen::Index j = 0; j < ni; ++j)
-      result.local_log_standard_deviation.push_back(std::sqrt((*local)(j, j)));
+      result.local_log_standard_deviation.push_back(std::sqrt((*passes.local)(j, j)));
     if (options.secant_covariance) {
       std::vector<double> steps;
       for (double s : result.local_log_standard_deviation) {
         steps.push_back(std::clamp(kSecantStepSigmas * s, options.derivative_step_ln, kMaxSecantStep));
       }
-      residuals->set_steps(steps);
-      secant = covariance_now();
-      reciprocal_condition = std::min(reciprocal_condition, result.reciprocal_condition);
+      residuals.set_steps(steps);
+      passes.secant = covariance_now();
     }
   }
-  result.reciprocal_condition = reciprocal_condition;
+  result.reciprocal_condition = std::min(reciprocal_condition, result.reciprocal_condition);
+  return passes;
+}
+
+Eigen::MatrixXd correlation_of(const Eigen::MatrixXd& c) {
+  Eigen::MatrixXd rho(c.rows(), c.cols());
+  for (Eigen::Index i = 0; i < c.rows(); ++i) {
+    for (Eigen::Index j = 0; j < c.cols(); ++j) rho(i, j) = c(i, j) / std::sqrt(c(i, i) * c(j, j));
+  }
+  return rho;
+}
+
+/// Phase 6: σ of each parameter (the larger of the reported covariance's and half the profile's
+/// half-widths), the correlation, and the identifiability (see soil_fit.hpp).
+void report_uncertainty(const CovariancePasses& passes, const ProfileOutcome& profile,
+                        const std::vector<SoilLayer>& start, const std::vector<double>& x,
+                        const SoilFitOptions& options, SoilFitResult& result) {
+  const std::size_t n = x.size();
+  const auto ni = static_cast<Eigen::Index>(n);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   result.standard_deviation.assign(n, nan);
   result.log_standard_deviation.assign(n, nan);
   result.correlation = Eigen::MatrixXd::Constant(ni, ni, nan);
   result.identifiable.assign(n, true);
   std::vector<std::string> reasons;
-  const auto correlation_of = [](const Eigen::MatrixXd& c) {
-    Eigen::MatrixXd rho(c.rows(), c.cols());
-    for (Eigen::Index i = 0; i < c.rows(); ++i) {
-      for (Eigen::Index j = 0; j < c.cols(); ++j) rho(i, j) = c(i, j) / std::sqrt(c(i, i) * c(j, j));
-    }
-    return rho;
-  };
-  if (!local) {
+  if (!passes.local) {
     result.identifiable.assign(n, false);
     reasons.push_back(
         fmt::format("the covariance is rank-deficient or ill-conditioned (reciprocal condition number of JᵀJ "
                     "{:.3g}, minimum {:.3g}): the data do not determine every parameter; fit fewer",
                     result.reciprocal_condition, options.min_reciprocal_condition));
   } else {
-    // Reported: the secant's covariance when there is one. Judged: the worse of both (a flat
-    // direction at the minimum is not made identifiable by a secant clamped at 25 %).
-    const Eigen::MatrixXd& c = secant ? *secant : *local;
+    // Reported: the secant's covariance when there is one, widened to the profile. Judged: the
+    // worse of both passes (a flat direction at the minimum is not made identifiable by a secant
+    // clamped at 25 %).
+    const Eigen::MatrixXd& c = passes.reported();
     result.correlation = correlation_of(c);
-    for (Eigen::Index j = 0; j < ni; ++j) {
-      const double s = std::sqrt(std::max(0.0, c(j, j)));
-      result.log_standard_deviation[static_cast<std::size_t>(j)] = s;
-      result.standard_deviation[static_cast<std::size_t>(j)] = result.value[static_cast<std::size_t>(j)] * s;
+    for (std::size_t j = 0; j < n; ++j) {
+      double s = std::sqrt(std::max(0.0, c(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j))));
+      result.covariance_log_standard_deviation.push_back(s);
+      if (profile.lower.size() == n) {
+        result.profile_lower_ln.push_back(profile.lower[j]);
+        result.profile_upper_ln.push_back(profile.upper[j]);
+        s = std::max({s, 0.5 * profile.lower[j], 0.5 * profile.upper[j]});
+      }
+      result.log_standard_deviation[j] = s;
+      result.standard_deviation[j] = result.value[j] * s;
     }
-    const Eigen::MatrixXd local_correlation = correlation_of(*local);
+    const Eigen::MatrixXd local_correlation = correlation_of(*passes.local);
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = 0; j < i; ++j) {
         const auto ii = static_cast<Eigen::Index>(i), jj = static_cast<Eigen::Index>(j);
@@ -892,8 +1050,12 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
   }
   if (!result.identifiability_message.empty())
     result.identifiability_message = "not identifiable: " + result.identifiability_message;
+}
 
-  // Quality of the fit.
+/// Phase 7, the quality of the fit: Ceres' convergence, the χ² test (σ known) or the RMS residual.
+void judge_fit(const SoilFitOptions& options, std::size_t n, SoilFitResult& result) {
+  const std::size_t m = result.observations.size();
+  const bool sigma_known = options.noise_sigma_ln > 0.0;
   std::vector<std::string> poor;
   if (!result.converged) poor.push_back("Ceres did not converge: " + result.ceres_message);
   if (sigma_known && m > n) {
@@ -914,10 +1076,77 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
   for (const std::string& s : poor)
     result.poor_fit_reason += (result.poor_fit_reason.empty() ? "" : "; ") + s;
   result.poor_fit = !poor.empty();
+}
 
-  result.forward_evaluations = residuals->evaluations();
+}  // namespace
+
+SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightLoad& load,
+                       const std::vector<PpvObservation>& observations,
+                       const std::vector<double>& ppv_m_per_s, const SoilFitOptions& options) {
+  throw_if(fit_violations(start, load, observations, ppv_m_per_s, options, RowNames::observations),
+           "fit_soil");
+  const auto clock_start = Clock::now();
+  const std::size_t n = options.parameters.size(), m = observations.size();
+  const auto ni = static_cast<Eigen::Index>(n);
+  SoilFitResult result;
+  std::vector<double> x(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    result.names.push_back(parameter_name(options.parameters[j]));
+    result.initial.push_back(parameter_value(start, options.parameters[j]));
+    x[j] = std::log(result.initial[j]);
+  }
+  // 1. The band.
+  PpvResiduals residuals(start, load, observations, ppv_m_per_s,
+                         options_at_band(start, load, observations, options, result));
+  // 2. The initial search.
+  const Eigen::VectorXd x_start = Eigen::Map<const Eigen::VectorXd>(x.data(), ni);
+  const Eigen::VectorXd r_start = residuals.residuals_at(x_start);
+  result.initial_cost = 0.5 * r_start.squaredNorm();
+  std::vector<SearchEnd> ends = {{x_start, r_start.squaredNorm()}};
+  if (options.initial_search) ends = searched_start(residuals, x_start, r_start, options, result.search_log);
+  result.search_evaluations = residuals.evaluations();
+  for (Eigen::Index j = 0; j < ni; ++j) result.searched.push_back(std::exp(ends.front().x[j]));
+  // 3. Levenberg–Marquardt to convergence from the best end and its rivals.
+  const ceres::Solver::Options solver = solver_options(options, options.max_iterations);
+  ceres::Solver::Summary summary = converge_ends(residuals, ends, options, solver, x, result.search_log);
+  // 4. The band at the fitted profile.
+  LmProblem lm(residuals, x, options);
+  check_band_at_fit(residuals, load, observations, options, solver, *lm.problem, x, summary, result);
+  // 5. The solution, its covariance and the profile of its cost; a point of lower cost met on the
+  //    profile restarts the fit from there (at most kProfileRestarts times).
+  const bool sigma_known = options.noise_sigma_ln > 0.0;
+  CovariancePasses passes;
+  ProfileOutcome profile;
+  for (int restart = 0;; ++restart) {
+    const bool evaluated = record_solution(residuals, x, summary, observations, ppv_m_per_s,
+                                           sigma_known ? options.noise_sigma_ln : 1.0, result);
+    result.noise_variance_scale = sigma_known ? 1.0 : 2.0 * result.cost / static_cast<double>(m - n);
+    passes = evaluated ? covariance_passes(residuals, x, *lm.problem, options, result) : CovariancePasses{};
+    if (!passes.local) break;
+    const int before_profile = residuals.evaluations();
+    profile = profile_intervals(residuals, Eigen::Map<const Eigen::VectorXd>(x.data(), ni), 2.0 * result.cost,
+                                passes.jacobian, passes.reported(),
+                                kProfileDeltaChiSquare * result.noise_variance_scale, options);
+    result.profile_evaluations += residuals.evaluations() - before_profile;
+    if (!profile.better || restart == kProfileRestarts) break;
+    std::vector<double> y(profile.better->x.data(), profile.better->x.data() + ni);
+    LmProblem trial(residuals, y, options);
+    ceres::Solver::Summary s;
+    ceres::Solve(solver, trial.problem.get(), &s);
+    result.search_log += fmt::format("profile: lower Σr² {:.4g} met, refitted to {:.4g}; ",
+                                     profile.better->cost, 2.0 * s.final_cost);
+    profile.better.reset();
+    if (!(s.final_cost < summary.final_cost)) break;
+    std::copy(y.begin(), y.end(), x.begin());
+    summary = s;
+    result.profile_restarts = restart + 1;
+  }
+  // 6. σ, correlation, identifiability; 7. the quality of the fit.
+  report_uncertainty(passes, profile, start, x, options, result);
+  judge_fit(options, n, result);
+  result.forward_evaluations = residuals.evaluations();
   result.forward_evaluation_s =
-      result.forward_evaluations > 0 ? residuals->evaluation_time_s() / result.forward_evaluations : 0.0;
+      result.forward_evaluations > 0 ? residuals.evaluation_time_s() / result.forward_evaluations : 0.0;
   result.wall_time_s = seconds_since(clock_start);
   return result;
 }

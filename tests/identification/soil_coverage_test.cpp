@@ -189,8 +189,10 @@ TEST(SoilFitCoverage, BroadbandDataOfTheReferenceTwoSigmaIntervalsContainTheTrut
     int known[3] = {0, 0, 0}, estimated[3] = {0, 0, 0}, accurate = 0, evaluations = 0;
     double wall_s = 0.0;
     for (int seed = 1; seed <= kDraws; ++seed) {
-      const SoilFitResult r =
-          fit_soil(start, load, rows, with_lognormal_noise(clean, kNoise, static_cast<unsigned>(seed)), {});
+      SoilFitOptions options;
+      options.noise_sigma_ln = kNoise;
+      const SoilFitResult r = fit_soil(
+          start, load, rows, with_lognormal_noise(clean, kNoise, static_cast<unsigned>(seed)), options);
       ASSERT_EQ(r.value.size(), 3u);
       const double s = r.rms_residual_ln *
                        std::sqrt(static_cast<double>(rows.size()) / (static_cast<double>(rows.size()) - 3.0));
@@ -198,8 +200,8 @@ TEST(SoilFitCoverage, BroadbandDataOfTheReferenceTwoSigmaIntervalsContainTheTrut
       std::printf("site %s seed %2d:", site.name, seed);
       for (std::size_t j = 0; j < 3; ++j) {
         const double z = std::log(r.value[j] / truth[j]) / r.log_standard_deviation[j];
-        estimated[j] += std::abs(z) <= 2.0 ? 1 : 0;
-        known[j] += std::abs(z * s / kNoise) <= 2.0 ? 1 : 0;
+        known[j] += std::abs(z) <= 2.0 ? 1 : 0;
+        estimated[j] += std::abs(z * kNoise / s) <= 2.0 ? 1 : 0;
         all_accurate = all_accurate && std::abs(r.value[j] / truth[j] - 1.0) < tolerance[j];
         std::printf("  %+6.2f %% ± %5.2f %% (z %+5.2f)", 100.0 * (r.value[j] / truth[j] - 1.0),
                     100.0 * r.log_standard_deviation[j], z);

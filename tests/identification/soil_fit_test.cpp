@@ -272,6 +272,61 @@ TEST(SoilFit, RecoversThePaperSiteFromNoisyVerticalAndRadialPpvStartingFortyPerc
   EXPECT_LT(r.wall_time_s, kMaxWallTime_s);
 }
 
+TEST(SoilFit, ProfileIntervalEndsWhereAFullRefitOfTheOthersRisesByDeltaChiSquareFour) {
+  // The reported interval's profile (soil_fit.hpp, "Profile": Gauss–Newton steps of the other
+  // parameters with the minimum's Jacobian) against an independent profile: at each end
+  // ln p̂_j ± w_j, the other two parameters fitted to convergence by Levenberg–Marquardt
+  // (fit_soil with p_j held). With σ known, Δχ² = Σ r²/σ² − Σ r̂²/σ² there must be near 4: at
+  // least 3 (an end much nearer than the likelihood-ratio bound would under-cover), and at most
+  // 5.5 where the profile, not the covariance's 2σ, set the end. Control: at half the width the
+  // rise is below 3, so the first bound can fail. (The vertical and the radial PPV at 7 distances,
+  // seed 3, the fixed 100 Hz band, σ = 0.05 known.)
+  // Measured: see the printout.
+  constexpr double kMinRise = 3.0, kMaxRise = 5.5;
+  const FallingWeightLoad load;
+  const auto rows = vertical_and_radial(kDistances_m);
+  const auto data = synthetic_ppv(paper_site(), load, rows, kNoise, 3u, band_options());
+  SoilFitOptions options = fit_options();
+  options.noise_sigma_ln = kNoise;
+  const SoilFitResult r = fit_soil(start_profile(), load, rows, data, options);
+  ASSERT_EQ(r.profile_lower_ln.size(), 3u);
+  ASSERT_EQ(r.covariance_log_standard_deviation.size(), 3u);
+  EXPECT_EQ(r.profile_restarts, 0);
+  const auto rise_at = [&](std::size_t j, double t) {
+    std::vector<SoilLayer> held = r.profile;
+    switch (j) {
+      case 0:
+        held[0].youngs_modulus_pa *= std::exp(t);
+        break;
+      case 1:
+        held[0].thickness_m *= std::exp(t);
+        break;
+      default:
+        held[1].youngs_modulus_pa *= std::exp(t);
+        break;
+    }
+    SoilFitOptions others = options;
+    others.initial_search = false;
+    others.parameters.clear();
+    for (std::size_t k = 0; k < 3; ++k)
+      if (k != j) others.parameters.push_back(options.parameters[k]);
+    const SoilFitResult q = fit_soil(held, load, rows, data, others);
+    return 2.0 * (q.cost - r.cost);
+  };
+  for (std::size_t j = 0; j < 3; ++j) {
+    const double two_sigma = 2.0 * r.covariance_log_standard_deviation[j];
+    for (const double side : {-1.0, 1.0}) {
+      const double w = side < 0 ? r.profile_lower_ln[j] : r.profile_upper_ln[j];
+      const double rise = rise_at(j, side * w), half_rise = rise_at(j, 0.5 * side * w);
+      std::printf("%s %s: covariance 2σ %.4f, profile %.4f; Δχ² at the end %.2f, at half of it %.2f\n",
+                  r.names[j].c_str(), side < 0 ? "below" : "above", two_sigma, w, rise, half_rise);
+      EXPECT_GE(rise, kMinRise) << r.names[j] << (side < 0 ? " below" : " above");
+      if (w > 1.01 * two_sigma) EXPECT_LE(rise, kMaxRise) << r.names[j] << (side < 0 ? " below" : " above");
+      EXPECT_LT(half_rise, kMinRise) << "control: " << r.names[j];
+    }
+  }
+}
+
 TEST(SoilFit, JacobianAgreesWithFiniteDifferencesAndGradientChecker) {
   // The fit's Jacobian ∂r_i/∂ln p_j (central differences of step h = 1e-2; 14 rows: the vertical
   // and the radial PPV at 7 distances) at the truth, checked three ways:

@@ -453,6 +453,17 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
 
   nlohmann::json j = fit_record_json("soil", items, values, correlation);
   j["termination"] = fit.ceres_message;
+  j["search"] = fit.search_log;
+  j["forward_evaluations"] = fit.forward_evaluations;
+  // The reported σ of ln p is the larger of the covariance's and half the profile's half-widths
+  // (soil_fit.hpp, "Profile"); the profile's interval itself, in SI units.
+  nlohmann::json interval = nlohmann::json::array();
+  for (std::size_t k = 0; k < fit.profile_lower_ln.size(); ++k) {
+    interval.push_back({{"name", fit.names[k]},
+                        {"lower", json_number(fit.value[k] * std::exp(-fit.profile_lower_ln[k]))},
+                        {"upper", json_number(fit.value[k] * std::exp(fit.profile_upper_ln[k]))}});
+  }
+  j["profile_interval_delta_chi_square_4"] = interval;
   std::vector<std::string> point_components;
   for (const id::PpvObservation& o : observations)
     point_components.emplace_back(1, id::ppv_component_code(o.component));

@@ -34,9 +34,12 @@
 //      factor 2 each way), E₂ × 2^(k/2), |k| ≤ 2, β × {0.5, 1, 2}, with E₁ corrected at every point
 //      by the linearised level shift −J_E·r/J_E·J_E (55 evaluations for E₁, h₁, E₂);
 //   3. Levenberg–Marquardt of 4 iterations from the 4 best grid points that are not grid
-//      neighbours; the best end is the initial guess (SoilFitResult::searched, search_log).
+//      neighbours, with one-sided differences (n + 1 evaluations per Jacobian: a short run needs
+//      the direction, not the covariance); the best end is the initial guess
+//      (SoilFitResult::searched, search_log).
 // Then Levenberg–Marquardt to convergence from the best end and from every other end within a
-// factor 3 of its Σ r² (rivals), the lowest final cost winning: the h₁–E₂ valley holds more than
+// factor 3 of its Σ r² (rivals; one that starts within 2 % in every parameter of the end of a fit
+// already made is not fitted again), the lowest final cost winning: the h₁–E₂ valley holds more than
 // one basin, and four iterations do not rank them (on broadband data of 8 vertical PPV values, a
 // fit from the best end stopped in a second basin at h₁ +15 %, E₂ +62 % with Σr² 0.0039, its
 // rival reached the truth's basin at 0.0020: soil_coverage_test.cpp). Measured with the 2 best
@@ -54,7 +57,26 @@
 // central differences of ±2σ_j, the half-width of the reported interval (2n more evaluations);
 // local_log_standard_deviation keeps the first σ. With the vertical and the radial PPV the secant
 // σ of E₂ is still about 20 % small (RMS of ln(Ê₂/E₂)/σ over 20 draws: 1.23; ±2σ covered the
-// truth in 17 of 20). A parameter is reported not identifiable when
+// truth in 17 of 20).
+//
+// Profile. The covariance is the cost's curvature; in the ripples it may bound the interval where
+// the cost does not (a minimum in a narrow ripple of a wide valley: on broadband data of 8
+// vertical PPV values, h₁ +8.8 % ± 3.3 % with σ known, while the cost at the truth with E₁, E₂
+// refitted is only Δχ² = 3.7 above the minimum). So the profile S_j(t) = min over the other
+// parameters of Σ r² at ln p_j = ln p̂_j ± t is probed on each side from t = 2σ_j outwards: the
+// others start at their conditional shift t·C_kj/C_jj and take up to 3 Gauss–Newton steps with the
+// Jacobian of the minimum (one evaluation each); while S_j − S_min < 4 (Δχ² = 4 in units of σ², or
+// of s² when σ is estimated) the next probe goes to the quadratic extrapolation (at most 2t; three
+// probes a side), and where it crosses 4 the half-width is interpolated linearly in √ΔS. The
+// reported σ of ln p_j is the larger of the covariance's and half of each half-width
+// (SoilFitResult::profile_lower_ln, profile_upper_ln): the wider of the linearised and the
+// likelihood-ratio interval (Bates & Watts 1988, Nonlinear Regression Analysis, §6.1). A probe
+// whose Σ r² falls below the minimum (by 5 % of the threshold) is a better minimum the search
+// missed: the fit restarts from it (at most twice; SoilFitResult::profile_restarts). Cost: 6–60
+// evaluations (about 35 for three parameters). Over 20 draws (soil_coverage_test.cpp) the
+// profile brought the h₁ coverage with σ known on the paper's site from 16 to 18 of 20.
+//
+// A parameter is reported not identifiable when
 // |correlation| with another exceeds max_correlation, when σ_x (σ_p/p) exceeds
 // max_relative_sigma (both judged on the worse of the two passes: a secant clamped at 25 % must not
 // make a flat direction look determined), when the covariance is rank-deficient or
@@ -62,10 +84,12 @@
 // when Ceres did not converge, when (σ known) the χ² of m − n degrees of freedom has p < 1e-3, or (σ not
 // known) when the RMS residual exceeds max_rms_residual_ln.
 //
-// Limits. The covariance is local: a second minimum that fits as well (possible with 7 PPV
-// values; e.g. a 30 m top layer was fitted as 11.7 ± 1.2 m) is not detected, nor a better minimum
-// the search missed (on broadband data of 8 vertical PPV values, 1 of 40 draws ended in a second
-// basin: soil_coverage_test.cpp). Seven PPV values
+// Limits. The covariance and the profile are local: a second minimum that fits as well (possible
+// with 7 PPV values; e.g. a 30 m top layer was fitted as 11.7 ± 1.2 m) is not detected unless a
+// probe of the profile falls into it, nor a better minimum the search missed (on broadband data of
+// 8 vertical PPV values, 1 of 40 draws ended in a second basin: soil_coverage_test.cpp). The
+// profile's nuisance parameters take Gauss–Newton steps with a fixed Jacobian, not a full fit: where
+// they do not reach their minimum, S_j is overestimated and the interval is too short. Seven PPV values
 // say little about the layering: a two-layer fit of three-layer data can leave an RMS of only
 // 0.03–0.10 (measured), so the poor-fit test needs σ (repeated drops give it). The model is linear
 // elastic with hysteretic damping (the soil under a falling weight is often mildly non-linear near
@@ -159,15 +183,20 @@ struct SoilFitOptions {
 
 /// The outcome of fit_soil; parameter vectors follow SoilFitOptions::parameters.
 struct SoilFitResult {
-  std::vector<std::string> names;                    ///< parameter_name of each unknown
-  std::vector<double> initial;                       ///< start values [SI]
-  std::vector<double> searched;                      ///< the initial guess after the search [SI]
-  std::vector<double> value;                         ///< fitted values [SI]
-  std::vector<double> standard_deviation;            ///< σ_p = p σ_ln p [SI]; NaN when not computable
-  std::vector<double> log_standard_deviation;        ///< σ of ln p [-]
-  std::vector<double> local_log_standard_deviation;  ///< the same from the fit's Jacobian (first pass)
-  Eigen::MatrixXd correlation;                       ///< of ln p (n × n); NaN when not computable
-  std::vector<bool> identifiable;                    ///< per parameter (see the file comment)
+  std::vector<std::string> names;                         ///< parameter_name of each unknown
+  std::vector<double> initial;                            ///< start values [SI]
+  std::vector<double> searched;                           ///< the initial guess after the search [SI]
+  std::vector<double> value;                              ///< fitted values [SI]
+  std::vector<double> standard_deviation;                 ///< σ_p = p σ_ln p [SI]; NaN when not computable
+  std::vector<double> log_standard_deviation;             ///< σ of ln p [-]
+  std::vector<double> local_log_standard_deviation;       ///< the same from the fit's Jacobian (first pass)
+  std::vector<double> covariance_log_standard_deviation;  ///< the reported covariance's (before the profile)
+  /// The profile's half-widths below and above ln p̂ at Δχ² = 4 (at least the covariance's 2σ;
+  /// empty when the covariance is not computable); log_standard_deviation is at least half of each.
+  std::vector<double> profile_lower_ln, profile_upper_ln;
+  int profile_restarts = 0;                  ///< fits restarted from a lower point met on the profile
+  Eigen::MatrixXd correlation;               ///< of ln p (n × n); NaN when not computable
+  std::vector<bool> identifiable;            ///< per parameter (see the file comment)
   std::string identifiability_message;       ///< why a parameter is not identifiable; empty if all are
   std::vector<SoilLayer> profile;            ///< the start profile with the fitted values
   std::vector<PpvObservation> observations;  ///< the rows fitted (the next two follow them)
@@ -184,6 +213,7 @@ struct SoilFitResult {
   int forward_evaluations = 0;        ///< calls of the forward model
   double forward_evaluation_s = 0.0;  ///< mean wall time of one [s]
   int search_evaluations = 0;         ///< of the forward evaluations, those of the initial search
+  int profile_evaluations = 0;        ///< ... and those of the profile's probes
   std::string search_log;             ///< what the initial search did, stage by stage
   double wall_time_s = 0.0;           ///< of the whole fit [s]
   double band_limit_hz = 0.0;         ///< the model's band limit in the fit [Hz]
