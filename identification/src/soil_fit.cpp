@@ -269,6 +269,7 @@ class PpvResiduals final : public ceres::CostFunction {
 
   /// Sets the central-difference step of each x_j (forgets the cached Jacobian).
   void set_steps(std::vector<double> steps) {
+    if (steps == steps_) return;
     steps_ = std::move(steps);
     jacobian_x_.resize(0);
   }
@@ -540,6 +541,15 @@ ProfileOutcome profile_intervals(PpvResiduals& f, const Eigen::VectorXd& x_hat, 
     const auto [lo, hi] = parameter_bounds(options, p, f.start_profile());
     bounds.emplace_back(std::log(lo), std::log(hi));
   }
+  const auto room_of = [&](Eigen::Index j, double side) {
+    return side < 0 ? x_hat[j] - bounds[static_cast<std::size_t>(j)].first
+                    : bounds[static_cast<std::size_t>(j)].second - x_hat[j];
+  };
+  for (Eigen::Index j = 0; j < n; ++j) {  // the covariance's interval until a probe says more
+    const double two_sigma = 2.0 * std::sqrt(std::max(0.0, covariance(j, j)));
+    out.lower[static_cast<std::size_t>(j)] = std::min(two_sigma, room_of(j, -1.0));
+    out.upper[static_cast<std::size_t>(j)] = std::min(two_sigma, room_of(j, 1.0));
+  }
   for (Eigen::Index j = 0; j < n; ++j) {
     std::vector<Eigen::Index> others;
     for (Eigen::Index k = 0; k < n; ++k)
@@ -550,8 +560,7 @@ ProfileOutcome profile_intervals(PpvResiduals& f, const Eigen::VectorXd& x_hat, 
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> solve(jn);
     const double sigma = std::sqrt(std::max(0.0, covariance(j, j)));
     for (const double side : {-1.0, 1.0}) {
-      const double room = side < 0 ? x_hat[j] - bounds[static_cast<std::size_t>(j)].first
-                                   : bounds[static_cast<std::size_t>(j)].second - x_hat[j];
+      const double room = room_of(j, side);
       double t = std::min(2.0 * sigma, room), half = t;
       double t_before = 0.0, q_before = 0.0;  // the probe before and its √ΔS
       for (int probe = 0; probe < kProfileProbes && t > 0.0; ++probe) {
@@ -841,6 +850,10 @@ ceres::Solver::Summary converge_ends(PpvResiduals& residuals, const std::vector<
     LmProblem trial(residuals, y, options);
     ceres::Solver::Summary s;
     ceres::Solve(solver, trial.problem.get(), &s);
+    if (s.termination_type == ceres::FAILURE) {  // no evaluation at the start: final_cost is not a cost
+      log += fmt::format("fit from Σr² {:.4g} failed: {}; ", end.cost, s.message);
+      continue;
+    }
     if (&end != &ends.front())
       log += fmt::format("rival from Σr² {:.4g} to {:.4g}; ", end.cost, 2.0 * s.final_cost);
     finals.push_back(Eigen::Map<const Eigen::VectorXd>(y.data(), end.x.size()));
@@ -1128,15 +1141,20 @@ SoilFitResult fit_soil(const std::vector<SoilLayer>& start, const FallingWeightL
                                 passes.jacobian, passes.reported(),
                                 kProfileDeltaChiSquare * result.noise_variance_scale, options);
     result.profile_evaluations += residuals.evaluations() - before_profile;
+    if (profile.better && restart == kProfileRestarts) {
+      result.search_log += fmt::format("profile: lower Σr² {:.4g} met after {} restarts, not refitted; ",
+                                       profile.better->cost, restart);
+    }
     if (!profile.better || restart == kProfileRestarts) break;
     std::vector<double> y(profile.better->x.data(), profile.better->x.data() + ni);
+    residuals.set_steps(std::vector<double>(n, options.derivative_step_ln));  // the fit's, not the secant's
     LmProblem trial(residuals, y, options);
     ceres::Solver::Summary s;
     ceres::Solve(solver, trial.problem.get(), &s);
     result.search_log += fmt::format("profile: lower Σr² {:.4g} met, refitted to {:.4g}; ",
                                      profile.better->cost, 2.0 * s.final_cost);
     profile.better.reset();
-    if (!(s.final_cost < summary.final_cost)) break;
+    if (s.termination_type == ceres::FAILURE || !(s.final_cost < summary.final_cost)) break;
     std::copy(y.begin(), y.end(), x.begin());
     summary = s;
     result.profile_restarts = restart + 1;

@@ -155,14 +155,16 @@ void check_site(const char* name, const std::vector<SoilLayer>& truth, unsigned 
 }
 
 TEST(BroadbandSoilFit, RecoversThePaperSiteFromBroadbandReferenceDataAndTheHundredHertzModelFails) {
-  // Measured (seed 4): E₁ −1.2 % ± 1.9 %, h₁ −0.2 % ± 2.6 %, E₂ −0.3 % ± 4.7 % (σ estimated, RMS
-  // 0.037); 233 forward evaluations (one rival of the search), 42.5 s on two idle cores.
+  // Measured (seed 4, 2026-12-25): E₁ −1.2 % ± 1.9 %, h₁ −0.2 % ± 3.1 % (the profile's; the
+  // covariance's 2.6 %), E₂ −0.3 % ± 4.7 % (σ estimated, RMS 0.037); 187 forward evaluations (125
+  // in the search, 33 in the profile). The control: E₁ −22.5 %, E₂ +429 %.
   check_site("site A (the paper's site, β 0.03), seed 4", broadband_site_a(), 4u);
 }
 
 TEST(BroadbandSoilFit, RecoversASiteWhoseLayerAndHalfspaceDampingDiffer) {
-  // Measured (seed 2): E₁ +1.3 % ± 2.7 %, h₁ +1.3 % ± 2.2 %, E₂ −1.3 % ± 3.1 %; 192 evaluations,
-  // 32.9 s.
+  // Measured (seed 2, 2026-12-25): E₁ +1.4 % ± 2.8 %, h₁ +1.3 % ± 2.2 %, E₂ −1.2 % ± 3.1 %; 257
+  // evaluations (119 in the search, 22 in the profile). The control: E₁ −13.0 % (h₁ −5.6 %, E₂
+  // −8.4 %).
   check_site("site B (β 0.05 over 0.01), seed 2", broadband_site_b(), 2u);
 }
 

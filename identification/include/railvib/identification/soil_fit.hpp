@@ -65,16 +65,16 @@
 // refitted is only Δχ² = 3.7 above the minimum). So the profile S_j(t) = min over the other
 // parameters of Σ r² at ln p_j = ln p̂_j ± t is probed on each side from t = 2σ_j outwards: the
 // others start at their conditional shift t·C_kj/C_jj and take up to 3 Gauss–Newton steps with the
-// Jacobian of the minimum (one evaluation each); while S_j − S_min < 4 (Δχ² = 4 in units of σ², or
-// of s² when σ is estimated) the next probe goes to the quadratic extrapolation (at most 2t; three
-// probes a side), and where it crosses 4 the half-width is interpolated linearly in √ΔS. The
-// reported σ of ln p_j is the larger of the covariance's and half of each half-width
-// (SoilFitResult::profile_lower_ln, profile_upper_ln): the wider of the linearised and the
-// likelihood-ratio interval (Bates & Watts 1988, Nonlinear Regression Analysis, §6.1). A probe
-// whose Σ r² falls below the minimum (by 5 % of the threshold) is a better minimum the search
-// missed: the fit restarts from it (at most twice; SoilFitResult::profile_restarts). Cost: 6–60
-// evaluations (about 35 for three parameters). Over 20 draws (soil_coverage_test.cpp) the
-// profile brought the h₁ coverage with σ known on the paper's site from 16 to 18 of 20.
+// Jacobian of the last covariance pass (the secant's; one evaluation each); while S_j − S_min < 4 (Δχ² = 4 in
+// units of σ², or of s² when σ is estimated) the next probe goes to the quadratic extrapolation (at most 2t;
+// three probes a side), and where it crosses 4 the half-width is interpolated linearly in √ΔS. The reported σ
+// of ln p_j is the larger of the covariance's and half of each half-width (SoilFitResult::profile_lower_ln,
+// profile_upper_ln): the wider of the linearised and the likelihood-ratio interval (Bates & Watts 1988,
+// Nonlinear Regression Analysis, §6.1). A probe whose Σ r² falls below the minimum (by 5 % of the threshold)
+// is a better minimum the search missed: the fit restarts from it (at most twice;
+// SoilFitResult::profile_restarts). Cost: up to 3 probes of up to 4 evaluations on each side of each
+// parameter (SoilFitResult::profile_evaluations). Over 20 draws (soil_coverage_test.cpp) the profile brought
+// the h₁ coverage with σ known on the paper's site from 16 to 18 of 20.
 //
 // A parameter is reported not identifiable when
 // |correlation| with another exceeds max_correlation, when σ_x (σ_p/p) exceeds
@@ -191,8 +191,9 @@ struct SoilFitResult {
   std::vector<double> log_standard_deviation;             ///< σ of ln p [-]
   std::vector<double> local_log_standard_deviation;       ///< the same from the fit's Jacobian (first pass)
   std::vector<double> covariance_log_standard_deviation;  ///< the reported covariance's (before the profile)
-  /// The profile's half-widths below and above ln p̂ at Δχ² = 4 (at least the covariance's 2σ;
-  /// empty when the covariance is not computable); log_standard_deviation is at least half of each.
+  /// The profile's half-widths below and above ln p̂ at Δχ² = 4 (at least the covariance's 2σ or
+  /// the distance to the bound; empty when the covariance is not computable);
+  /// log_standard_deviation is at least half of each.
   std::vector<double> profile_lower_ln, profile_upper_ln;
   int profile_restarts = 0;                  ///< fits restarted from a lower point met on the profile
   Eigen::MatrixXd correlation;               ///< of ln p (n × n); NaN when not computable
