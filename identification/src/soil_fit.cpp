@@ -319,6 +319,29 @@ class PpvResiduals final : public ceres::CostFunction {
   mutable std::string last_failure_;
 };
 
+/// The bounds of x = ln p of each unknown of `f` (SoilFitOptions' bounds in SI units).
+struct LogBounds {
+  LogBounds(const PpvResiduals& f, const SoilFitOptions& options) {
+    for (const SoilParameter p : f.parameters()) {
+      const auto [lo, hi] = parameter_bounds(options, p, f.start_profile());
+      lower.push_back(std::log(lo));
+      upper.push_back(std::log(hi));
+    }
+  }
+  /// x_j clamped to its bounds, for every j.
+  void clamp(Eigen::VectorXd& x) const {
+    for (Eigen::Index j = 0; j < x.size(); ++j) x[j] = clamp(j, x[j]);
+  }
+  [[nodiscard]] double clamp(Eigen::Index j, double xj) const {
+    return std::clamp(xj, lower[static_cast<std::size_t>(j)], upper[static_cast<std::size_t>(j)]);
+  }
+  /// The distance from x_j to its bound below (side < 0) or above.
+  [[nodiscard]] double room(const Eigen::VectorXd& x, Eigen::Index j, double side) const {
+    return side < 0 ? x[j] - lower[static_cast<std::size_t>(j)] : upper[static_cast<std::size_t>(j)] - x[j];
+  }
+  std::vector<double> lower, upper;
+};
+
 /// A bounded Levenberg–Marquardt problem on x = ln p over the (not owned) residuals.
 struct LmProblem {
   LmProblem(PpvResiduals& f, std::vector<double>& x, const SoilFitOptions& options) {
@@ -326,10 +349,10 @@ struct LmProblem {
     problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     problem = std::make_unique<ceres::Problem>(problem_options);
     problem->AddResidualBlock(&f, nullptr, x.data());
+    const LogBounds bounds(f, options);
     for (std::size_t j = 0; j < x.size(); ++j) {
-      const auto [lo, hi] = parameter_bounds(options, f.parameters()[j], f.start_profile());
-      problem->SetParameterLowerBound(x.data(), static_cast<int>(j), std::log(lo));
-      problem->SetParameterUpperBound(x.data(), static_cast<int>(j), std::log(hi));
+      problem->SetParameterLowerBound(x.data(), static_cast<int>(j), bounds.lower[j]);
+      problem->SetParameterUpperBound(x.data(), static_cast<int>(j), bounds.upper[j]);
     }
   }
   std::unique_ptr<ceres::Problem> problem;
@@ -370,13 +393,8 @@ std::vector<SearchEnd> searched_start(PpvResiduals& f, const Eigen::VectorXd& x,
   const auto level = std::find(p.begin(), p.end(), SoilParameter::top_youngs_modulus);
   const bool has_level = level != p.end();
   const auto l = static_cast<Eigen::Index>(level - p.begin());
-  const auto clamp_to_bounds = [&](Eigen::VectorXd& y) {
-    for (std::size_t j = 0; j < p.size(); ++j) {
-      const auto [lo, hi] = parameter_bounds(options, p[j], f.start_profile());
-      y[static_cast<Eigen::Index>(j)] =
-          std::clamp(y[static_cast<Eigen::Index>(j)], std::log(lo), std::log(hi));
-    }
-  };
+  const LogBounds bounds(f, options);
+  const auto clamp_to_bounds = [&](Eigen::VectorXd& y) { bounds.clamp(y); };
   // 1. The level. The modulus of the top layer moves every residual nearly alike: its sensitivity
   //    J_E (central differences of ±kLevelStep at the start) serves for every linearised
   //    correction Δ = −J_E·r / J_E·J_E (clamped to ±ln 2). Two Gauss–Newton steps on it alone.
@@ -523,96 +541,89 @@ struct ProfileOutcome {
   std::optional<SearchEnd> better;   ///< a point of lower Σ r² than the minimum, if one was met
 };
 
+/// One side of the profile of x_j (see profile_intervals): the half-width at which S_j − S_min
+/// reaches `threshold` (at least `floor`, the covariance's 2σ_j or the distance to the bound), or
+/// a point below the minimum in `better`.
+double profile_side(PpvResiduals& f, const Eigen::VectorXd& x_hat, double cost_hat, Eigen::Index j,
+                    double side, const Eigen::MatrixXd& covariance,
+                    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd>& others_solve,
+                    const std::vector<Eigen::Index>& others, double threshold, const LogBounds& bounds,
+                    std::optional<SearchEnd>& better) {
+  const double room = bounds.room(x_hat, j, side);
+  const double floor = std::min(2.0 * std::sqrt(std::max(0.0, covariance(j, j))), room);
+  const double q_limit = std::sqrt(threshold);
+  double t = floor, half = t;
+  double t_before = 0.0, q_before = 0.0;  // the probe before and its √ΔS
+  for (int probe = 0; probe < kProfileProbes && t > 0.0; ++probe) {
+    Eigen::VectorXd y = x_hat + side * t * covariance.col(j) / covariance(j, j);
+    y[j] = x_hat[j] + side * t;
+    bounds.clamp(y);
+    Eigen::VectorXd r;
+    try {
+      r = f.residuals_at(y);
+      for (int it = 0; it < kProfileIterations && !others.empty(); ++it) {  // Gauss–Newton on the others
+        const Eigen::VectorXd step = others_solve.solve(-r);
+        Eigen::VectorXd z = y;
+        for (std::size_t k = 0; k < others.size(); ++k)
+          z[others[k]] = bounds.clamp(others[k], z[others[k]] + step[static_cast<Eigen::Index>(k)]);
+        const Eigen::VectorXd rz = f.residuals_at(z);
+        if (!(rz.squaredNorm() < r.squaredNorm())) break;
+        y = z;
+        r = rz;
+      }
+    } catch (const NumericalError&) {
+      if (r.size() == 0) break;  // no value at the probe; otherwise keep the last step's
+    }
+    const double rise = r.squaredNorm() - cost_hat;
+    if (rise < -kBetterMinimumFraction * threshold) {
+      better = SearchEnd{y, r.squaredNorm()};
+      return floor;
+    }
+    const double q = std::sqrt(std::max(0.0, rise));
+    if (rise >= threshold) {  // √ΔS linear between the probes
+      half = t_before + (t - t_before) * (q_limit - q_before) / (q - q_before);
+      break;
+    }
+    half = std::min(rise > 0.0 ? std::min(t * q_limit / q, kProfileGrowth * t) : kProfileGrowth * t, room);
+    if (half >= room) break;
+    t_before = t;
+    q_before = q;
+    t = half;
+  }
+  return std::max(half, floor);
+}
+
 /// Probes the profile S_j(t) = min over the other x of Σ r² at x_j = x̂_j ± t from t = 2σ_j out:
 /// the others start at their conditional shift t C_kj / C_jj and take kProfileIterations
-/// Gauss–Newton steps with the Jacobian of the minimum (one evaluation each, kept while Σ r²
-/// falls); while S_j − S_min stays below `threshold` (Δχ² = 4 in the units of σ²) the next probe
-/// goes to the quadratic extrapolation t √(threshold/ΔS), at most kProfileGrowth t. The half-width
-/// is the last extrapolation, at least 2σ_j, at most the distance to the bound.
+/// Gauss–Newton steps with `jacobian` (one evaluation each, kept while Σ r² falls); while
+/// S_j − S_min stays below `threshold` (Δχ² = 4 in the units of σ²) the next probe goes to the
+/// quadratic extrapolation t √(threshold/ΔS), at most kProfileGrowth t. The half-width is the
+/// last extrapolation, at least 2σ_j, at most the distance to the bound. Stops at the first point
+/// below the minimum (ProfileOutcome::better; the sides not probed keep the covariance's 2σ_j).
 ProfileOutcome profile_intervals(PpvResiduals& f, const Eigen::VectorXd& x_hat, double cost_hat,
                                  const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& covariance,
                                  double threshold, const SoilFitOptions& options) {
   const auto n = x_hat.size();
+  const LogBounds bounds(f, options);
   ProfileOutcome out;
-  out.lower.assign(static_cast<std::size_t>(n), 0.0);
-  out.upper.assign(static_cast<std::size_t>(n), 0.0);
-  std::vector<std::pair<double, double>> bounds;
-  for (const SoilParameter p : f.parameters()) {
-    const auto [lo, hi] = parameter_bounds(options, p, f.start_profile());
-    bounds.emplace_back(std::log(lo), std::log(hi));
-  }
-  const auto room_of = [&](Eigen::Index j, double side) {
-    return side < 0 ? x_hat[j] - bounds[static_cast<std::size_t>(j)].first
-                    : bounds[static_cast<std::size_t>(j)].second - x_hat[j];
-  };
   for (Eigen::Index j = 0; j < n; ++j) {  // the covariance's interval until a probe says more
     const double two_sigma = 2.0 * std::sqrt(std::max(0.0, covariance(j, j)));
-    out.lower[static_cast<std::size_t>(j)] = std::min(two_sigma, room_of(j, -1.0));
-    out.upper[static_cast<std::size_t>(j)] = std::min(two_sigma, room_of(j, 1.0));
+    out.lower.push_back(std::min(two_sigma, bounds.room(x_hat, j, -1.0)));
+    out.upper.push_back(std::min(two_sigma, bounds.room(x_hat, j, 1.0)));
   }
-  for (Eigen::Index j = 0; j < n; ++j) {
+  for (Eigen::Index j = 0; j < n && !out.better; ++j) {
     std::vector<Eigen::Index> others;
     for (Eigen::Index k = 0; k < n; ++k)
       if (k != j) others.push_back(k);
     Eigen::MatrixXd jn(jacobian.rows(), static_cast<Eigen::Index>(others.size()));
     for (std::size_t k = 0; k < others.size(); ++k)
       jn.col(static_cast<Eigen::Index>(k)) = jacobian.col(others[k]);
-    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> solve(jn);
-    const double sigma = std::sqrt(std::max(0.0, covariance(j, j)));
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> others_solve(jn);
     for (const double side : {-1.0, 1.0}) {
-      const double room = room_of(j, side);
-      double t = std::min(2.0 * sigma, room), half = t;
-      double t_before = 0.0, q_before = 0.0;  // the probe before and its √ΔS
-      for (int probe = 0; probe < kProfileProbes && t > 0.0; ++probe) {
-        Eigen::VectorXd y = x_hat + side * t * covariance.col(j) / covariance(j, j);
-        y[j] = x_hat[j] + side * t;
-        for (Eigen::Index k = 0; k < n; ++k) {
-          y[k] = std::clamp(y[k], bounds[static_cast<std::size_t>(k)].first,
-                            bounds[static_cast<std::size_t>(k)].second);
-        }
-        Eigen::VectorXd r;
-        try {
-          r = f.residuals_at(y);
-        } catch (const NumericalError&) {
-          break;
-        }
-        for (int it = 0; it < kProfileIterations && !others.empty(); ++it) {
-          const Eigen::VectorXd step = solve.solve(-r);
-          Eigen::VectorXd z = y;
-          for (std::size_t k = 0; k < others.size(); ++k) {
-            const Eigen::Index o = others[k];
-            z[o] = std::clamp(z[o] + step[static_cast<Eigen::Index>(k)],
-                              bounds[static_cast<std::size_t>(o)].first,
-                              bounds[static_cast<std::size_t>(o)].second);
-          }
-          try {
-            const Eigen::VectorXd rz = f.residuals_at(z);
-            if (!(rz.squaredNorm() < r.squaredNorm())) break;
-            y = z;
-            r = rz;
-          } catch (const NumericalError&) {
-            break;
-          }
-        }
-        const double rise = r.squaredNorm() - cost_hat;
-        if (rise < -kBetterMinimumFraction * threshold) {
-          out.better = SearchEnd{y, r.squaredNorm()};
-          return out;
-        }
-        const double q = std::sqrt(std::max(0.0, rise)), q_limit = std::sqrt(threshold);
-        if (rise >= threshold) {  // √ΔS linear between the probes
-          half = t_before + (t - t_before) * (q_limit - q_before) / (q - q_before);
-          break;
-        }
-        const double next = rise > 0.0 ? std::min(t * q_limit / q, kProfileGrowth * t) : kProfileGrowth * t;
-        half = std::min(next, room);
-        if (half >= room) break;
-        t_before = t;
-        q_before = q;
-        t = half;
-      }
-      (side < 0 ? out.lower : out.upper)[static_cast<std::size_t>(j)] =
-          std::max(half, std::min(2.0 * sigma, room));
+      const double half = profile_side(f, x_hat, cost_hat, j, side, covariance, others_solve, others,
+                                       threshold, bounds, out.better);
+      if (out.better) break;
+      (side < 0 ? out.lower : out.upper)[static_cast<std::size_t>(j)] = half;
     }
   }
   return out;

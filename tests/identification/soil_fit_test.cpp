@@ -321,7 +321,9 @@ TEST(SoilFit, ProfileIntervalEndsWhereAFullRefitOfTheOthersRisesByDeltaChiSquare
       std::printf("%s %s: covariance 2σ %.4f, profile %.4f; Δχ² at the end %.2f, at half of it %.2f\n",
                   r.names[j].c_str(), side < 0 ? "below" : "above", two_sigma, w, rise, half_rise);
       EXPECT_GE(rise, kMinRise) << r.names[j] << (side < 0 ? " below" : " above");
-      if (w > 1.01 * two_sigma) EXPECT_LE(rise, kMaxRise) << r.names[j] << (side < 0 ? " below" : " above");
+      if (w > 1.01 * two_sigma) {
+        EXPECT_LE(rise, kMaxRise) << r.names[j] << (side < 0 ? " below" : " above");
+      }
       EXPECT_LT(half_rise, kMinRise) << "control: " << r.names[j];
     }
   }
