@@ -4,6 +4,7 @@ project(railvib VERSION 0.1.0 LANGUAGES CXX
 
 option(RAILVIB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RAILVIB_BUILD_BENCHMARKS "Build the Google Benchmark programs (Release only)" OFF)
+option(RAILVIB_BUILD_PYTHON "Build the Python module railvib (pybind11)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -33,6 +34,10 @@ if(NOT RAILVIB_ARCH STREQUAL "none")
 endif()
 message(STATUS "railvib: instruction set RAILVIB_ARCH=${RAILVIB_ARCH}")
 
+# The libraries are static and also linked into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(RailvibHelpers)
 include(RailvibDependencies)
@@ -45,6 +50,11 @@ add_subdirectory(identification)
 add_subdirectory(validation)
 add_subdirectory(pipeline)
 add_subdirectory(apps/railvib)
+if(RAILVIB_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+include(RailvibInstall)
 
 if(RAILVIB_BUILD_TESTS)
   enable_testing()

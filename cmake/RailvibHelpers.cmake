@@ -17,15 +17,30 @@ function(railvib_set_warnings target)
 endfunction()
 
 # railvib_add_library(<name> SOURCES ... [PUBLIC_LIBS ...] [PRIVATE_LIBS ...]):
-# target railvib_<name>, alias railvib::<name>, public headers in include/.
+# target railvib_<name>, alias railvib::<name>, public headers in include/; installed with its
+# headers and exported in railvibTargets (cmake/railvibConfig.cmake.in).
 function(railvib_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS" ${ARGN})
   add_library(railvib_${name} STATIC ${ARG_SOURCES})
   add_library(railvib::${name} ALIAS railvib_${name})
-  target_include_directories(railvib_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  target_include_directories(railvib_${name}
+                             PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(railvib_${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE ${ARG_PRIVATE_LIBS})
   railvib_set_warnings(railvib_${name})
+  # A program built on the libraries must see Eigen's types as they do: the same instruction set
+  # (Eigen's heap alignment follows it) and the same static alignment (CMakeLists.txt).
+  if(NOT RAILVIB_ARCH STREQUAL "none")
+    target_compile_options(railvib_${name} INTERFACE -march=${RAILVIB_ARCH})
+    target_compile_definitions(railvib_${name} INTERFACE EIGEN_MAX_ALIGN_BYTES=16)
+  endif()
+  # `cmake --install`: the library as railvib::<name> of find_package(railvib), its headers.
+  set_target_properties(railvib_${name} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS railvib_${name} EXPORT railvibTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          COMPONENT development)
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+          COMPONENT development)
 endfunction()
 
 # railvib_add_test(<name> SOURCES ... LIBS ... LABELS ... [TIMEOUT s]):

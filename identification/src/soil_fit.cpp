@@ -1,6 +1,7 @@
 // Soil calibration from falling-weight PPV (see soil_fit.hpp for the model, the fit and its
 // diagnostics).
 #include "railvib/identification/soil_fit.hpp"
+#include "railvib/common/timing.hpp"
 
 #include "gradient_probe.hpp"
 
@@ -62,10 +63,6 @@ constexpr int kProfileRestarts = 2;
 /// The rise of Σ r² that bounds the reported interval, in units of σ² (s² when σ is estimated):
 /// Δχ² = 4, the ±2σ interval of one parameter in the linear case.
 constexpr double kProfileDeltaChiSquare = 4.0;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 

@@ -1,5 +1,6 @@
 // Track support identification from a measured receptance (equations in track_fit.hpp).
 #include "railvib/identification/track_fit.hpp"
+#include "railvib/common/timing.hpp"
 
 #include <ceres/ceres.h>
 #include <fmt/format.h>
@@ -884,7 +885,7 @@ TrackFitResult fit_track(const TrackModel& start, const std::vector<double>& fre
   result.poor_fit = !reasons.empty();
   for (const std::string& r : reasons)
     result.poor_fit_reason += (result.poor_fit_reason.empty() ? "" : "; ") + r;
-  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  result.wall_time_s = seconds_since(clock_start);
   return result;
 }
 

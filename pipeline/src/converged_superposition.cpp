@@ -1,4 +1,5 @@
 #include "railvib/pipeline/converged_superposition.hpp"
+#include "railvib/common/timing.hpp"
 
 #include <fmt/format.h>
 
@@ -6,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <exception>
 
 #include "railvib/common/errors.hpp"
 
@@ -31,11 +33,23 @@ StepMetrics step_metrics(const halfspace::ReceiverVelocities& v,
     for (std::size_t i = 0; i < r[0].size(); ++i)
       peak = std::max(peak, std::sqrt(r[0][i] * r[0][i] + r[1][i] * r[1][i] + r[2][i] * r[2][i]));
     out.ppv_m_per_s.push_back(peak);
-    std::array<std::vector<double>, 3> energies;
-    for (std::size_t c = 0; c < 3; ++c)
-      energies[c] = metrics::third_octave_band_energies(r[c], v.dt_s, bands, method);
-    out.band_energy.push_back(std::move(energies));
   }
+  // The band energies of every receiver and component, in parallel (each on its own).
+  out.band_energy.resize(v.velocity_m_per_s.size());
+  const auto tasks = static_cast<long>(3 * v.velocity_m_per_s.size());
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long t = 0; t < tasks; ++t) {
+    const auto j = static_cast<std::size_t>(t / 3), c = static_cast<std::size_t>(t % 3);
+    try {
+      out.band_energy[j][c] =
+          metrics::third_octave_band_energies(v.velocity_m_per_s[j][c], v.dt_s, bands, method);
+    } catch (...) {
+#pragma omp critical(railvib_step_metrics)
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
   return out;
 }
 
@@ -100,13 +114,15 @@ ConvergedSuperposition converged_superposition(const std::vector<SoilLayer>& pro
                                                const halfspace::VerticalLoads& loads,
                                                const std::vector<Receiver>& receivers,
                                                const BandConvergenceOptions& options,
-                                               const halfspace::WavenumberIntegrationOptions& integration) {
+                                               const halfspace::WavenumberIntegrationOptions& integration,
+                                               std::shared_ptr<halfspace::SuperpositionGreensCache> cache) {
   options.validate();
   const auto start = std::chrono::steady_clock::now();
   ConvergedSuperposition out;
   out.ceiling_hz = std::min(options.ceiling_hz, 0.5 / loads.dt_s);
   const auto bands = metrics::third_octave_bands(options.first_band_number, options.last_band_number);
   halfspace::SuperpositionSpectra spectra(profile, loads, receivers, out.ceiling_hz, integration);
+  spectra.use_cache(std::move(cache));
   std::vector<double> limits;
   for (double f = first_band_limit_hz(options); f < out.ceiling_hz; f *= options.raise_factor)
     limits.push_back(f);
@@ -123,7 +139,7 @@ ConvergedSuperposition converged_superposition(const std::vector<SoilLayer>& pro
     step.ppv_m_per_s = now.ppv_m_per_s;
     std::vector<std::string> moved;
     if (n > 0) moved = judge(before, now, receivers, bands, options, step);
-    step.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    step.wall_time_s = seconds_since(start);
     out.sequence.push_back(step);
     if (n > 0 && moved.empty()) {
       out.converged = true;

@@ -34,6 +34,15 @@ railvib_add_test(simulate_tests
 target_compile_definitions(simulate_tests PRIVATE RAILVIB_EXE="$<TARGET_FILE:railvib>")
 add_dependencies(simulate_tests railvib)
 
+# `railvib simulate`'s folder (the chain in memory) against the stages run through files.
+railvib_add_test(run_folder_tests
+  SOURCES run_folder_test.cpp
+  LIBS railvib::common nlohmann_json::nlohmann_json GTest::gmock
+  LABELS accuracy
+  TIMEOUT 600)
+target_compile_definitions(run_folder_tests PRIVATE RAILVIB_EXE="$<TARGET_FILE:railvib>")
+add_dependencies(run_folder_tests railvib)
+
 # `railvib assess`: the metrics of a run folder, its outputs and its errors.
 railvib_add_test(assess_cli_tests
   SOURCES assess_cli_test.cpp

@@ -3,6 +3,7 @@
 // that is not committed, or that fails, leaves the earlier file intact and no temporary behind.
 #include "railvib/common/csv.hpp"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -23,10 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
-
-/// write_csv prints 10 significant digits: a round trip is exact to half a unit of the 10th
-/// digit, 5e-10 relative.
-constexpr double kTenDigitTolerance = 5e-10;
 
 /// Writes `text` to `path` as is.
 void write_text(const fs::path& path, const std::string& text) {
@@ -146,21 +143,25 @@ TEST(ReadCsv, MissingFileIsAnError) {
   }
 }
 
-TEST(WriteCsv, WritesHeaderAndTenDigitRowsThatReadBack) {
+TEST(WriteCsv, WritesHeaderAndRowsThatReadBackExactly) {
+  // The shortest text of each double that reads back to it (a stage reading another's file sees
+  // the values held in memory); a control: ten significant digits would not.
   const std::vector<double> t{0.0, 1.0e-4, 2.0e-4};
   const std::vector<double> f{1.0 / 3.0, -123456.789012345, 6.02214076e23};
   std::ostringstream out;
   write_csv(out, {"time_s", "force_n"}, {&t, &f});
-  EXPECT_EQ(out.str(), "time_s,force_n\n0,0.3333333333\n0.0001,-123456.789\n0.0002,6.02214076e+23\n");
+  EXPECT_EQ(out.str(),
+            "time_s,force_n\n0,0.3333333333333333\n0.0001,-123456.789012345\n0.0002,6.02214076e+23\n");
 
   const fs::path path = test::temporary_folder("csv_round_trip") / "forces.csv";
   write_text(path, out.str());
   const CsvTable table = read_csv(path, {"time_s", "force_n"});
   ASSERT_EQ(table.row_count(), f.size());
   for (std::size_t i = 0; i < f.size(); ++i) {
-    EXPECT_TRUE(test::is_close(table.column("force_n")[i], f[i], kTenDigitTolerance, 0.0));
-    EXPECT_TRUE(test::is_close(table.column("time_s")[i], t[i], kTenDigitTolerance, 0.0));
+    EXPECT_EQ(table.column("force_n")[i], f[i]);
+    EXPECT_EQ(table.column("time_s")[i], t[i]);
   }
+  EXPECT_NE(std::stod(fmt::format("{:.10g}", f[0])), f[0]);
 }
 
 TEST(StagedOutput, CommitReplacesTheEarlierFiles) {

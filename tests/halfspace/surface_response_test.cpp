@@ -313,5 +313,49 @@ TEST(SiteResponse, VelocityUnderAForcePulseIsCausal) {
   EXPECT_THROW((void)receiver_velocities({s}, loads, {buried}, 250.0), InvalidInput);
 }
 
+TEST(SiteResponse, TheGreensCacheServesALaterSuperpositionOnTheSameGridBitForBit) {
+  // Two sources, two receivers; a second load history on the same centres and grid (another
+  // vehicle) takes every bin from the cache and gives exactly what a fresh superposition gives.
+  // Control: moving a receiver empties the cache (other offsets), and its velocities differ.
+  const SoilLayer s = homogeneous_soil();
+  VerticalLoads loads;
+  loads.dt_s = 2e-3;
+  loads.centres_m = {Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.6, 0.0)};
+  std::vector<double> a(200, 0.0), b(200, 0.0);
+  for (std::size_t i = 20; i < 40; ++i)
+    a[i] = 500.0 * std::sin(std::numbers::pi * static_cast<double>(i - 20) / 20.0);
+  for (std::size_t i = 30; i < 70; ++i)
+    b[i] = 300.0 * std::sin(std::numbers::pi * static_cast<double>(i - 30) / 40.0);
+  loads.forces_n = {a, b};
+  loads.footprint.shape = SurfaceLoad::Shape::disc;
+  loads.footprint.radius_m = 0.2;
+  Receiver r1, r2;
+  r1.name = "A";
+  r1.x_m = 5.0;
+  r2.name = "B";
+  r2.y_m = 8.0;
+  auto cache = std::make_shared<SuperpositionGreensCache>();
+  (void)receiver_velocities({s}, loads, {r1, r2}, 100.0, {}, cache);
+  const std::size_t evaluated = cache->evaluated_bins();
+  ASSERT_GT(evaluated, 10u);
+  EXPECT_EQ(cache->reused_bins(), 0u);
+  VerticalLoads other = loads;
+  other.forces_n = {b, a};
+  const ReceiverVelocities cached = receiver_velocities({s}, other, {r1, r2}, 100.0, {}, cache);
+  EXPECT_EQ(cache->reused_bins(), evaluated);
+  EXPECT_EQ(cache->evaluated_bins(), evaluated);
+  const ReceiverVelocities fresh = receiver_velocities({s}, other, {r1, r2}, 100.0);
+  for (std::size_t j = 0; j < 2; ++j) {
+    for (std::size_t c = 0; c < 3; ++c)
+      EXPECT_EQ(cached.velocity_m_per_s[j][c], fresh.velocity_m_per_s[j][c]);
+  }
+  Receiver moved = r1;
+  moved.x_m = 6.0;
+  const ReceiverVelocities elsewhere = receiver_velocities({s}, other, {moved, r2}, 100.0, {}, cache);
+  EXPECT_EQ(cache->reused_bins(), evaluated);  // nothing taken: the offsets changed
+  EXPECT_EQ(cache->evaluated_bins(), 2 * evaluated);
+  EXPECT_NE(elsewhere.velocity_m_per_s[0][2], fresh.velocity_m_per_s[0][2]);
+}
+
 }  // namespace
 }  // namespace railvib::halfspace

@@ -44,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "railvib/common/timing.hpp"
 #include "railvib/identification/soil_fit.hpp"
 #include "soil_site_fixture.hpp"
 
@@ -127,8 +128,7 @@ TEST(SoilFitCoverage, TwoSigmaIntervalsContainTheTruthInAtLeast17Of20Draws) {
       std::fflush(stdout);
     }
   }
-  const double total_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  const double total_s = seconds_since(clock_start);
   for (int variant = 0; variant < 2; ++variant) {
     const Tally& t = tally[variant];
     std::printf(

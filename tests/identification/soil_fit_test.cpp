@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "railvib/common/errors.hpp"
+#include "railvib/common/timing.hpp"
 #include "railvib/identification/soil_fit.hpp"
 #include "railvib_test.hpp"
 #include "soil_site_fixture.hpp"
@@ -82,7 +83,7 @@ constexpr double kNoise = 0.05;
 double seconds_of(const std::function<void()>& f) {
   const auto start = std::chrono::steady_clock::now();
   f();
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return seconds_since(start);
 }
 
 void print_fit(const char* title, const SoilFitResult& r) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "railvib/common/timing.hpp"
 #include "railvib/halfspace/site_response.hpp"
 #include "railvib/soil/axisymmetric.hpp"
 #include "railvib/soil/explicit_dynamics.hpp"
@@ -113,7 +114,7 @@ LambRun run_lamb(const std::vector<SoilLayer>& profile, const Mesh& mesh,
       run.fe[j].push_back(v);
     }
   }
-  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  run.seconds = seconds_since(started);
   run.elements = mesh.element_count();
   run.nodes = mesh.node_count();
   run.steps = solver.steps();

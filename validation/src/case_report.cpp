@@ -1,4 +1,5 @@
 #include "railvib/validation/case_report.hpp"
+#include "railvib/common/json_number.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -24,9 +25,6 @@ Criterion make(std::string name, double value, double limit, std::string compari
   c.passed = passed;
   return c;
 }
-
-/// A JSON number, or null for NaN and infinities (which JSON cannot hold).
-nlohmann::json number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
 
 nlohmann::json figure_json(const FigureSpec& f) {
   nlohmann::json j = {{"id", f.id},         {"title", f.title},   {"csv", f.csv},       {"x", f.x},
@@ -81,8 +79,8 @@ void write_validation_json(const std::vector<CaseReport>& cases, const SuiteInfo
     nlohmann::json criteria = nlohmann::json::array();
     for (const Criterion& k : c.criteria) {
       criteria.push_back({{"name", k.name},
-                          {"value", number(k.value)},
-                          {"limit", number(k.limit)},
+                          {"value", finite_or_null(k.value)},
+                          {"limit", finite_or_null(k.limit)},
                           {"comparison", k.comparison},
                           {"unit", k.unit},
                           {"passed", k.passed}});

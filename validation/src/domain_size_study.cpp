@@ -1,4 +1,6 @@
 #include "railvib/validation/domain_size_study.hpp"
+#include "railvib/common/json_number.hpp"
+#include "railvib/common/timing.hpp"
 
 #include <fmt/format.h>
 
@@ -33,10 +35,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// stiffness takes no part in the response. railvib's `infinite_elements` border keeps that
 /// stiffness active next to the dashpots (a Kelvin–Voigt border), a variant the study also runs.
 constexpr DomainBorder kPaperBorder = DomainBorder::dashpots;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 /// The axisymmetric model of a square domain of size `domain_m` with `border`, elements of
 /// `element_m` and of at most `load_element_m` near the load (0: no refinement).
@@ -534,8 +532,6 @@ namespace {
 
 std::string receiver_tag(double r) { return fmt::format("{:g}m", r); }
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
-
 }  // namespace
 
 void write_domain_size_study(const DomainSizeStudy& study, const std::filesystem::path& directory) {
@@ -676,7 +672,7 @@ void write_domain_size_study(const DomainSizeStudy& study, const std::filesystem
                     {"poisson_ratio", l.poisson_ratio},
                     {"density_kg_per_m3", l.density_kg_per_m3},
                     {"damping_ratio", l.damping_ratio},
-                    {"thickness_m", number_or_null(l.thickness_m)}});
+                    {"thickness_m", finite_or_null(l.thickness_m)}});
   }
   j["soil"] = soil;
   j["load_radius_m"] = spec.load_radius_m;
@@ -697,7 +693,7 @@ void write_domain_size_study(const DomainSizeStudy& study, const std::filesystem
     for (DomainBorder b : spec.frequency_borders) {
       nlohmann::json per;
       for (std::size_t r = 0; r < receivers; ++r)
-        per[receiver_tag(spec.receivers_m[r])] = number_or_null(worst_frequency_error(study, b, n, r));
+        per[receiver_tag(spec.receivers_m[r])] = finite_or_null(worst_frequency_error(study, b, n, r));
       freq[border_name(b)] = per;
     }
     row["frequency_worst_error"] = freq;
@@ -705,9 +701,9 @@ void write_domain_size_study(const DomainSizeStudy& study, const std::filesystem
     for (const TimeRun& run : study.time) {
       if (run.domain_size_in_rayleigh_wavelengths != n) continue;
       time[border_name(run.border)] = {{"domain_size_m", run.domain_size_m},
-                                       {"peak_ratio", number_or_null(run.peak_ratio[last])},
-                                       {"correlation", number_or_null(run.correlation[last])},
-                                       {"spectrum_error", number_or_null(run.spectrum_error[last])},
+                                       {"peak_ratio", finite_or_null(run.peak_ratio[last])},
+                                       {"correlation", finite_or_null(run.correlation[last])},
+                                       {"spectrum_error", finite_or_null(run.spectrum_error[last])},
                                        {"dofs", run.dofs},
                                        {"time_step_s", run.time_step_s},
                                        {"seconds", run.seconds}};
@@ -736,7 +732,7 @@ void write_domain_size_study(const DomainSizeStudy& study, const std::filesystem
       {"frequency_large_domain_within_5_percent",
        {{"pass", verdict.frequency_large_domain_within_5_percent},
         {"border", border_name(verdict.best_border)},
-        {"worst_error", number_or_null(verdict.best_border_worst_error)},
+        {"worst_error", finite_or_null(verdict.best_border_worst_error)},
         {"rule",
          "|u_z| at the last receiver within 5 % of the halfspace for every frequency, T_d >= 3 λ_R"}}},
       {"time_every_domain",
@@ -748,17 +744,17 @@ void write_domain_size_study(const DomainSizeStudy& study, const std::filesystem
          [&] {
            nlohmann::json from;
            for (std::size_t b = 0; b < spec.time_borders.size(); ++b)
-             from[border_name(spec.time_borders[b])] = number_or_null(verdict.time_passes_from[b]);
+             from[border_name(spec.time_borders[b])] = finite_or_null(verdict.time_passes_from[b]);
            return from;
          }()},
         {"spectrum_within_5_percent_from_rayleigh_wavelengths",
-         number_or_null(verdict.time_spectrum_within_5_percent_from)},
+         finite_or_null(verdict.time_spectrum_within_5_percent_from)},
         {"rule", "peak within 5 % and correlation >= 0.98 at the last receiver for every T_d"}}}};
   j["paper_claims"] = {{"frequency_needs_3_rayleigh_wavelengths",
                         {{"border", border_name(kPaperBorder)},
                          {"holds_with_the_papers_border", verdict.paper_frequency_claim_holds},
-                         {"worst_error_from_3", number_or_null(verdict.paper_frequency_large_error)},
-                         {"worst_error_below_3", number_or_null(verdict.paper_frequency_small_error)},
+                         {"worst_error_from_3", finite_or_null(verdict.paper_frequency_large_error)},
+                         {"worst_error_below_3", finite_or_null(verdict.paper_frequency_small_error)},
                          {"fails_below_3", verdict.paper_frequency_fails_below_3}}},
                        {"time_domain_accurate_whatever_the_domain", verdict.time_every_domain_passes}};
   j["conclusion"] = verdict.conclusion;

@@ -15,6 +15,7 @@
 #include "railvib/common/csv.hpp"
 #include "railvib/common/fft.hpp"
 #include "railvib/common/shared_blocks.hpp"
+#include "railvib/common/timing.hpp"
 #include "railvib/halfspace/site_response.hpp"
 #include "railvib/identification/soil_fit.hpp"
 #include "railvib/metrics/peak.hpp"
@@ -160,7 +161,7 @@ CaseReport run_falling_weight_case(const std::filesystem::path& suite_dir, bool 
       "at the site, which railvib does not hold.",
       metrics::peak_value(pulse.force_n) / 1e3, fmt::join(distances, ", "), options.elements_per_wavelength,
       fmax_hz, fmax_hz, 100 * kPpvTolerance, b_fe, b_hs);
-  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.wall_time_s = seconds_since(start);
   return report;
 }
 

@@ -16,6 +16,7 @@
 #include "railvib/common/csv.hpp"
 #include "railvib/common/fft.hpp"
 #include "railvib/common/shared_blocks.hpp"
+#include "railvib/common/timing.hpp"
 #include "railvib/halfspace/site_response.hpp"
 #include "railvib/soil/fe_simulation.hpp"
 #include "railvib/validation/soil_cases.hpp"
@@ -210,7 +211,7 @@ CaseReport run_fe_halfspace_case(const std::filesystem::path& suite_dir, bool qu
       "reported only: {}.",
       fmax_hz, fmt::join(distances, ", "), duration, 100 * kPeakTolerance, kMinimumCorrelation,
       100 * fe_energy_above_band, outside_core.empty() ? "none" : outside_core);
-  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.wall_time_s = seconds_since(start);
   return report;
 }
 

@@ -11,6 +11,7 @@
 
 #include "railvib/common/csv.hpp"
 #include "railvib/common/shared_blocks.hpp"
+#include "railvib/common/timing.hpp"
 #include "railvib/halfspace/lamb_pulse.hpp"
 #include "railvib/halfspace/time_synthesis.hpp"
 #include "railvib/halfspace/wavenumber_integration.hpp"
@@ -104,7 +105,7 @@ CaseReport run_lamb_case(const std::filesystem::path& suite_dir, bool quick, con
       "at {} m is compared sample by sample with Pekeris' closed form convolved with the same pulse; the "
       "criterion is 1 % of the peak over the whole window (arrivals, Rayleigh pulse and return to rest).",
       fmt::join(distances, ", "));
-  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.wall_time_s = seconds_since(start);
   return report;
 }
 

@@ -1,4 +1,6 @@
 #include "railvib/validation/lysmer_absorption.hpp"
+#include "railvib/common/json_number.hpp"
+#include "railvib/common/timing.hpp"
 
 #include <fmt/format.h>
 
@@ -28,10 +30,6 @@ using Clock = std::chrono::steady_clock;
 using Complex = std::complex<double>;
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 /// c_P / c_S of an isotropic medium: √(2(1 − ν)/(1 − 2ν)).
 double speed_ratio(double nu) { return std::sqrt(2.0 * (1.0 - nu) / (1.0 - 2.0 * nu)); }
@@ -810,8 +808,6 @@ LysmerAbsorptionVerdict judge_lysmer_absorption(const LysmerAbsorptionStudy& stu
 
 namespace {
 
-nlohmann::json number_or_null(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
-
 nlohmann::json averages_json(const AbsorptionAverages& a) {
   return {{"uniform_mean", a.uniform_mean},
           {"flux_weighted_mean", a.flux_weighted_mean},
@@ -983,11 +979,11 @@ void write_lysmer_absorption_study(const LysmerAbsorptionStudy& study,
                              kFeWindowAllowance, kFeDiscretisationCoefficient)}}},
       {"convergence",
        {{"pass", v.convergence_passes},
-        {"observed_order", number_or_null(v.observed_order)},
+        {"observed_order", finite_or_null(v.observed_order)},
         {"rule", fmt::format("observed order of the error > {}", kMinimumObservedOrder)}}},
       {"controls_fail",
        {{"pass", study.controls.empty() || v.controls_fail},
-        {"smallest_miss_over_tolerance", number_or_null(v.controls_smallest_miss_over_tolerance)},
+        {"smallest_miss_over_tolerance", finite_or_null(v.controls_smallest_miss_over_tolerance)},
         {"controls_follow_their_own_curve", v.controls_follow_their_curve},
         {"rule", "each control misses the a = b = 1 curve by more than the tolerance"}}}};
   j["pass"] = v.passes;

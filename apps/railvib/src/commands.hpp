@@ -1,25 +1,16 @@
-// The subcommands of railvib. Each returns the process exit code; errors propagate as
-// exceptions and are mapped to exit codes in main (InvalidInput 2, others 1).
+// The verbs of railvib as functions (commands/<verb>.cpp), for main's table (verb_table.hpp) and
+// for the validation suite, which runs some of them in-process. Each returns the process exit
+// code; errors propagate as exceptions and are mapped to exit codes in main (InvalidInput 2,
+// others 1).
 #pragma once
 
 #include <filesystem>
 #include <optional>
 #include <string>
 
-namespace railvib {
-class CaseTable;
-}
+#include "railvib/pipeline/calibration.hpp"
 
 namespace railvib::app {
-
-/// The whole text of a file (std::ios::binary); InvalidInput naming the file when it cannot be opened.
-[[nodiscard]] std::string read_text_file(const std::filesystem::path& path);
-/// The text of a case file, or the embedded default case for an empty name.
-[[nodiscard]] std::string case_text_or_default(const std::string& case_file);
-
-/// Marks every top-level block a railvib command reads as known, for a command that reads only
-/// some of them (reject_unknown_keys then catches misspelt blocks only).
-void skip_case_blocks(CaseTable& root);
 
 struct CheckArgs {
   std::string case_file;  ///< empty: the embedded default case
@@ -68,31 +59,9 @@ struct SimulateArgs {
   std::string soil_method = "halfspace";  ///< halfspace | fe
 };
 
-struct CalibrateTrackArgs {
-  std::string case_file;        ///< empty: the embedded default case
-  std::string receptance_file;  ///< CSV (the design's contract) or UFF 58 (.uff, .unv)
-  int uff_record = -1;          ///< which FRF of a UFF file (-1: its only one)
-  std::optional<double> fmin_hz, fmax_hz;
-  std::optional<std::string> position;  ///< sleeper | midspan (default: the case's [receptance])
-  bool fit_sleeper_mass = false;
-  double magnitude_noise = 0.0;  ///< σ of ln|α| of the measurement, when known
-  double phase_noise_deg = 0.0;  ///< σ of its phase [deg], when known
-  std::string out_file;
-};
-
-struct CalibrateSoilArgs {
-  std::string case_file;
-  std::string ppv_file;
-  std::string force_file;  ///< time_s,force_n; empty: the modelled drop
-  double drop_mass_kg = 50.0, drop_height_m = 1.0, contact_stiffness_n_per_m = 7.9e5, plate_radius_m = 0.15;
-  /// Damping fitted: "" (the case's ratios as given), "common" (one factor on every layer's) or
-  /// "per-layer" (the top layer's and the halfspace's).
-  std::string fit_damping;
-  double noise = 0.0;                          ///< σ of ln PPV, when known
-  double lowpass_hz = 0.0, highpass_hz = 0.0;  ///< the recorder's filters [Hz]; 0: none
-  double band_hz = 0.0;                        ///< the model's band limit [Hz]; 0: converged
-  std::string out_file;
-};
+using CalibrateTrackArgs = pipeline::CalibrateTrackOptions;
+using CalibrateSoilArgs = pipeline::CalibrateSoilOptions;
+using SynthesizeArgs = pipeline::SynthesizeOptions;
 
 struct ReportArgs {
   std::string dir;  ///< a `railvib simulate` run folder, a `railvib validate` folder, or both
@@ -101,13 +70,6 @@ struct ReportArgs {
 struct AssessArgs {
   std::string run_dir;    ///< a run folder with receivers.csv (or soil/receivers.csv)
   std::string case_file;  ///< the run's case: receiver positions, [assessment]; empty: the embedded case
-};
-
-struct SynthesizeArgs {
-  std::string what;  ///< track | soil
-  std::string case_file;
-  std::string out_dir;
-  unsigned seed = 1;
 };
 
 int run_check(const CheckArgs& args);

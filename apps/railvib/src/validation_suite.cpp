@@ -21,16 +21,17 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "default_case.hpp"
-#include "git_revision.hpp"
 #include "railvib/common/case_editor.hpp"
 #include "railvib/common/case_reader.hpp"
 #include "railvib/common/csv.hpp"
 #include "railvib/common/errors.hpp"
 #include "railvib/common/fft.hpp"
 #include "railvib/common/shared_blocks.hpp"
+#include "railvib/common/timing.hpp"
 #include "railvib/metrics/peak.hpp"
 #include "railvib/metrics/third_octave.hpp"
+#include "railvib/pipeline/case.hpp"
+#include "railvib/pipeline/track_stage.hpp"
 #include "railvib/validation/case_report.hpp"
 #include "railvib/validation/domain_size_study.hpp"
 #include "railvib/validation/soil_cases.hpp"
@@ -263,8 +264,8 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   report.folder = "tram";
   const fs::path dir = suite_dir / report.folder;
   fs::create_directories(dir);
-  const std::string name = case_file.empty() ? kDefaultCaseName : case_file;
-  const std::string original = case_text_or_default(case_file);
+  const std::string name = case_file.empty() ? pipeline::default_case_name() : case_file;
+  const std::string original = pipeline::case_text_or_default(case_file);
   // Both soil methods band-limited alike: the FE keeps its loads flat to f_max and rolls them off
   // to 1.25 f_max, the halfspace method's filter at the band limit 1.25 f_max
   // (soil::load_band_limit_hz). The shipped case is so (80 and 100 Hz: flat over the whole
@@ -505,7 +506,7 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
       kTramSignificantBandDb, t_rear - t_front, wheelbase / speed, kVehicleSpectraRecordS,
       motor_pitch.frequency_hz, motor_bounce.frequency_hz, motor_bounce.amplitude, motor_pitch.amplitude,
       body_bounce.frequency_hz);
-  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.wall_time_s = seconds_since(start);
   return report;
 }
 
@@ -523,8 +524,8 @@ CaseReport run_calibration_case(const fs::path& suite_dir) {
   report.folder = "calibration";
   const fs::path dir = suite_dir / report.folder;
   fs::create_directories(dir);
-  const std::string name = kDefaultCaseName;
-  const std::string truth = kDefaultCase;
+  const std::string name = pipeline::default_case_name();
+  const std::string truth = pipeline::default_case_text();
   // Track: receptance with 2 % / 2° noise (seed 1), the start 50 % off in every parameter.
   SynthesizeArgs synth;
   synth.what = "track";
@@ -599,7 +600,7 @@ CaseReport run_calibration_case(const fs::path& suite_dir) {
       "the standard deviations and the soil model's band; the coverage of the soil fit over noise draws is "
       "in "
       "docs/theory.md.";
-  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.wall_time_s = seconds_since(start);
   return report;
 }
 
@@ -665,7 +666,7 @@ CaseReport run_domain_size_case(const std::string& case_file, const fs::path& su
     report.figures.push_back(t);
   }
   report.summary = verdict.conclusion;
-  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.wall_time_s = seconds_since(start);
   return report;
 }
 
@@ -680,12 +681,7 @@ const std::vector<std::string>& validation_case_names() {
 int run_validation_suite(const ValidateArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path dir(args.out_dir);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw InvalidInput(fmt::format("--out = \"{}\": cannot create the output folder{}", args.out_dir,
-                                   ec ? ": " + ec.message() : std::string()));
-  }
+  ensure_output_folder(dir);
   const auto progress = [](const std::string& line) { spdlog::info("{}", line); };
   const std::vector<std::pair<std::string, std::function<CaseReport()>>> cases{
       {"lamb", [&] { return validation::run_lamb_case(dir, args.quick, progress); }},
@@ -711,7 +707,7 @@ int run_validation_suite(const ValidateArgs& args) {
       r.title = name;
       r.summary = fmt::format("the case did not run to completion: {}", e.what());
       r.criteria.push_back(validation::at_least("ran to completion", 0.0, 1.0));
-      r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - case_start).count();
+      r.wall_time_s = seconds_since(case_start);
       spdlog::error("validation case {}: {}", name, e.what());
     }
     spdlog::info("validation case {}: {} ({:.1f} s)", name, r.passed() ? "passed" : "FAILED", r.wall_time_s);
@@ -723,9 +719,9 @@ int run_validation_suite(const ValidateArgs& args) {
   }
   validation::SuiteInfo info;
   info.version = RAILVIB_VERSION;
-  info.git_revision = kGitRevision;
+  info.git_revision = pipeline::git_revision();
   info.quick = args.quick;
-  info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  info.wall_time_s = seconds_since(start);
   validation::write_validation_json(reports, info, dir);
   std::size_t passed = 0;
   std::printf("%-20s %-10s %-8s %s\n", "case", "figure", "result", "wall time");

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 #include "railvib/common/errors.hpp"
 
@@ -94,11 +95,28 @@ void write_csv(std::ostream& out, const std::vector<std::string>& header,
     row.clear();
     for (std::size_t j = 0; j < columns.size(); ++j) {
       if (j) row += ',';
-      row += fmt::format("{:.10g}", (*columns[j])[i]);
+      row += fmt::format("{}", (*columns[j])[i]);  // shortest text that reads back exactly
     }
     row += '\n';
     out << row;
   }
+}
+
+void ensure_output_folder(const std::filesystem::path& dir, const std::string& option) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw InvalidInput(fmt::format("{} = \"{}\": cannot create the output folder{}", option, dir.string(),
+                                   ec ? ": " + ec.message() : std::string()));
+  }
+}
+
+std::string read_text_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InvalidInput(fmt::format("{}: cannot open the file", path.string()));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
 }
 
 StagedOutput::StagedOutput(std::filesystem::path directory) : directory_(std::move(directory)) {

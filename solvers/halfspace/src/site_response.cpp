@@ -73,6 +73,8 @@ SuperpositionSpectra::SuperpositionSpectra(const std::vector<SoilLayer>& profile
   }
   flexibilities_ = std::make_shared<const SurfaceFlexibilities>(profile, loads.footprint, offsets,
                                                                 RingComponents{true, true, false}, options);
+  footprint_ = loads.footprint;
+  offsets_ = std::move(offsets);
   spectrum_.resize(receivers_);
   for (auto& s : spectrum_) s.fill(std::vector<Complex>(omega_.size(), 0.0));
 }
@@ -100,6 +102,17 @@ std::size_t SuperpositionSpectra::kept_samples() const {
   return std::max<std::size_t>(kept, 1);
 }
 
+void SuperpositionSpectra::use_cache(std::shared_ptr<SuperpositionGreensCache> cache) {
+  RAILVIB_VERIFY(evaluated_bins_ == 0, "use_cache before the first extend_to");
+  cache_ = std::move(cache);
+  if (!cache_) return;
+  SuperpositionGreensCache::Key key{profile_, footprint_, offsets_, options_, omega_};
+  if (cache_->key_ == key) return;
+  cache_->key_ = std::move(key);
+  cache_->columns_.assign(omega_.size(), {});
+  cache_->filled_.assign(omega_.size(), 0);
+}
+
 void SuperpositionSpectra::extend_to(double band_limit_hz) {
   if (!(band_limit_hz <= ceiling_hz_ * (1.0 + 1e-12))) {
     throw InvalidInput(fmt::format("the band limit {} Hz exceeds the superposition's ceiling of {} Hz",
@@ -108,15 +121,34 @@ void SuperpositionSpectra::extend_to(double band_limit_hz) {
   const std::size_t bins = plan_for(band_limit_hz).bins();
   std::exception_ptr failure;
   const auto first = static_cast<long>(evaluated_bins_), last = static_cast<long>(bins);
+  if (cache_) {
+    for (long k = first; k < last; ++k) {
+      if (cache_->filled_[static_cast<std::size_t>(k)])
+        ++cache_->reused_;
+      else
+        ++cache_->evaluated_;
+    }
+  }
 #pragma omp parallel for schedule(dynamic, 1)
   for (long k = first; k < last; ++k) {
     try {
       const auto kk = static_cast<std::size_t>(k);
-      const auto flex = flexibilities_->at(omega_[kk]);
+      std::vector<Eigen::Vector3cd> computed;
+      const bool from_cache = cache_ && cache_->filled_[kk];
+      if (!from_cache) {
+        const auto flex = flexibilities_->at(omega_[kk]);
+        computed.reserve(flex.size());
+        for (const auto& f : flex) computed.emplace_back(f.col(2));
+        if (cache_) {
+          cache_->columns_[kk] = computed;
+          cache_->filled_[kk] = 1;
+        }
+      }
+      const std::vector<Eigen::Vector3cd>& column = from_cache ? cache_->columns_[kk] : computed;
       const Complex i_omega = Complex(0.0, 1.0) * omega_[kk];
       for (std::size_t j = 0; j < receivers_; ++j) {
         Eigen::Vector3cd u = Eigen::Vector3cd::Zero();
-        for (std::size_t s = 0; s < sources_; ++s) u += flex[j * sources_ + s].col(2) * load_spectra_[s][kk];
+        for (std::size_t s = 0; s < sources_; ++s) u += column[j * sources_ + s] * load_spectra_[s][kk];
         spectrum_[j][0][kk] = i_omega * u.x();
         spectrum_[j][1][kk] = i_omega * u.y();
         spectrum_[j][2][kk] = -i_omega * u.z();  // z up in the output, down in the soil
@@ -170,8 +202,10 @@ ReceiverVelocities SuperpositionSpectra::velocities(
 
 ReceiverVelocities receiver_velocities(const std::vector<SoilLayer>& profile, const VerticalLoads& loads,
                                        const std::vector<Receiver>& receivers, double band_limit_hz,
-                                       const WavenumberIntegrationOptions& options) {
+                                       const WavenumberIntegrationOptions& options,
+                                       std::shared_ptr<SuperpositionGreensCache> cache) {
   SuperpositionSpectra spectra(profile, loads, receivers, band_limit_hz, options);
+  spectra.use_cache(std::move(cache));
   spectra.extend_to(band_limit_hz);
   return spectra.velocities(band_limit_hz);
 }

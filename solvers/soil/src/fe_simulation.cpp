@@ -1,4 +1,5 @@
 #include "railvib/soil/fe_simulation.hpp"
+#include "railvib/common/timing.hpp"
 
 #include <fmt/format.h>
 
@@ -535,7 +536,7 @@ FeRunResult run_fe_soil(const std::vector<SoilLayer>& profile, const FeSoilOptio
     }
   }
   if (o.snapshot_interval_s > 0.0) result.mesh_used = mesh;
-  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  result.wall_s = seconds_since(started);
   return result;
 }
 

@@ -1,4 +1,5 @@
 #include "railvib/vehicle_track/time_integration.hpp"
+#include "railvib/common/timing.hpp"
 
 #include <fmt/format.h>
 #include <ida/ida.h>
@@ -311,7 +312,7 @@ IntegrationSummary integrate(const CoupledSystem& system, const IntegrationOptio
   IDAGetNumErrTestFails(mem, &summary.error_test_failures);
   IDAGetNumNonlinSolvConvFails(mem, &summary.convergence_failures);
   IDAGetLastStep(mem, &summary.last_step_s);
-  summary.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary.wall_time_s = seconds_since(wall_start);
   return summary;
 }
 

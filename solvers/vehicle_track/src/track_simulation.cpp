@@ -130,10 +130,7 @@ TrackResult simulate_track(const TrackCase& c) {
   return r;
 }
 
-namespace {
-
-/// Every value the run used, block by block, under the case-file key names.
-nlohmann::json resolved_case(const TrackCase& c) {
+nlohmann::json resolved_track_case(const TrackCase& c) {
   const VehicleModel& v = c.vehicle;
   const TrackModel& t = c.track;
   const DefectModel& d = c.defect;
@@ -189,8 +186,6 @@ nlohmann::json resolved_case(const TrackCase& c) {
   return j;
 }
 
-}  // namespace
-
 void write_track_outputs(const TrackResult& r, const TrackCase& c, const RunInfo& run,
                          const std::filesystem::path& dir) {
   StagedOutput out(dir);
@@ -201,7 +196,7 @@ void write_track_outputs(const TrackResult& r, const TrackCase& c, const RunInfo
     j["git_revision"] = run.git_revision;
     j["command"] = run.command;
     j["case_source"] = run.case_source;
-    j["resolved_case"] = resolved_case(c);
+    j["resolved_case"] = resolved_track_case(c);
     j["wall_time_s"] = run.wall_time_s;
     j["threads"] = run.threads;
     o << j.dump(2) << '\n';

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "railvib/common/csv.hpp"
+#include "railvib/common/json_number.hpp"
 #include "railvib/metrics/levels.hpp"
 #include "railvib/metrics/receiver_metrics.hpp"
 
@@ -21,11 +22,8 @@ using nlohmann::json;
 
 constexpr const char* kAxes[3] = {"x", "y", "z"};
 
-/// A number, or null when it is not finite (a level of a zero signal, an undefined frequency).
-json number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
-
 json level(double rms_m_per_s, double reference_m_per_s) {
-  return number(velocity_level_db(rms_m_per_s, reference_m_per_s));
+  return finite_or_null(velocity_level_db(rms_m_per_s, reference_m_per_s));
 }
 
 /// {"x": f(x), "y": f(y), "z": f(z)} over the components.
@@ -117,15 +115,15 @@ json receiver_json(const ReceiverMetrics& m) {
   r["start_time_s"] = m.start_time_s;
   r["duration_s"] = m.duration_s;
   r["averaging_duration_s"] = m.averaging_duration_s;
-  json ppv = per_axis(m, [](const ComponentMetrics& c) { return number(c.ppv_m_per_s); });
+  json ppv = per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.ppv_m_per_s); });
   ppv["vector_sum"] = m.ppv_vector_sum_m_per_s;
   r["ppv_m_per_s"] = ppv;
   r["ppv_vector_sum_time_s"] = m.ppv_vector_sum_time_s;
   r["f_dom_hz"] = per_axis(m, [](const ComponentMetrics& c) {
-    return json{{"spectrum_peak", number(c.dominant_frequency.spectrum_peak_hz)},
-                {"zero_crossing", number(c.dominant_frequency.zero_crossing_hz)}};
+    return json{{"spectrum_peak", finite_or_null(c.dominant_frequency.spectrum_peak_hz)},
+                {"zero_crossing", finite_or_null(c.dominant_frequency.zero_crossing_hz)}};
   });
-  r["rms_m_per_s"] = per_axis(m, [](const ComponentMetrics& c) { return number(c.rms_m_per_s); });
+  r["rms_m_per_s"] = per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.rms_m_per_s); });
   r["Lv_dB_re_1e-9_m_per_s"] = per_axis(
       m, [](const ComponentMetrics& c) { return level(c.rms_m_per_s, kReferenceVelocityIso1683_m_per_s); });
   r["Lv_Fmax_dB_re_1e-9_m_per_s"] = per_axis(m, [](const ComponentMetrics& c) {
@@ -142,11 +140,11 @@ json receiver_json(const ReceiverMetrics& m) {
   vdb["max"] = level(max_1s, kReferenceVelocityVdb_m_per_s);
   r["Lv_1s_max_VdB_re_1e-6_in_per_s"] = vdb;
 
-  json fmax = per_axis(m, [](const ComponentMetrics& c) { return number(c.kb_fmax); });
+  json fmax = per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.kb_fmax); });
   fmax["max"] = m.kb_fmax;
-  json ftm = per_axis(m, [](const ComponentMetrics& c) { return number(c.kb_ftm); });
+  json ftm = per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.kb_ftm); });
   ftm["max"] = m.kb_ftm;
-  json ftr = per_axis(m, [](const ComponentMetrics& c) { return number(c.kb_ftr); });
+  json ftr = per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.kb_ftr); });
   ftr["max"] = m.kb_ftr;
   r["KB_Fmax"] = fmax;
   r["KB_FTm"] = ftm;
@@ -154,14 +152,18 @@ json receiver_json(const ReceiverMetrics& m) {
   r["KB_FTi"] = per_axis(m, [](const ComponentMetrics& c) { return c.kb_clock_maxima; });
   r["KB_governing_component"] = kAxes[m.governing_kb_component];
 
-  r["MTVV_Wm_m_per_s2"] = per_axis(m, [](const ComponentMetrics& c) { return number(c.wm_mtvv_m_per_s2); });
-  r["rms_Wm_m_per_s2"] = per_axis(m, [](const ComponentMetrics& c) { return number(c.wm_rms_m_per_s2); });
+  r["MTVV_Wm_m_per_s2"] =
+      per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.wm_mtvv_m_per_s2); });
+  r["rms_Wm_m_per_s2"] =
+      per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.wm_rms_m_per_s2); });
   r["VDV_weighting"] = per_axis(m, [](const ComponentMetrics& c) { return to_string(c.vdv_weighting); });
-  r["VDV_m_per_s1.75"] = per_axis(m, [](const ComponentMetrics& c) { return number(c.vdv_m_per_s1_75); });
+  r["VDV_m_per_s1.75"] =
+      per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.vdv_m_per_s1_75); });
   r["VDV_period_m_per_s1.75"] =
-      per_axis(m, [](const ComponentMetrics& c) { return number(c.vdv_period_m_per_s1_75); });
-  r["eVDV_m_per_s1.75"] = per_axis(m, [](const ComponentMetrics& c) { return number(c.evdv_m_per_s1_75); });
-  r["crest_factor"] = per_axis(m, [](const ComponentMetrics& c) { return number(c.crest_factor); });
+      per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.vdv_period_m_per_s1_75); });
+  r["eVDV_m_per_s1.75"] =
+      per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.evdv_m_per_s1_75); });
+  r["crest_factor"] = per_axis(m, [](const ComponentMetrics& c) { return finite_or_null(c.crest_factor); });
 
   json bands;
   for (const auto& b : m.bands) {
@@ -187,21 +189,21 @@ json receiver_json(const ReceiverMetrics& m) {
     json entry = {{"id", v.id},
                   {"standard", v.standard},
                   {"quantity", v.quantity},
-                  {"value", number(v.value)},
-                  {"limit", number(v.limit)},
+                  {"value", finite_or_null(v.value)},
+                  {"limit", finite_or_null(v.limit)},
                   {"unit", v.unit},
                   {"passes", v.passes},
                   {"reason", v.reason}};
     if (!v.guide_values.empty()) {
       json guide = json::object();
-      for (const auto& [name, value] : v.guide_values) guide[name] = number(value);
+      for (const auto& [name, value] : v.guide_values) guide[name] = finite_or_null(value);
       entry["guide_values"] = guide;
     }
     if (!v.limit_curve.empty()) {
       json frequency = json::array(), limit = json::array();
       for (const auto& [f_hz, value] : v.limit_curve) {
         frequency.push_back(f_hz);
-        limit.push_back(number(value));
+        limit.push_back(finite_or_null(value));
       }
       entry["limit_curve"] = {{"frequency_hz", frequency}, {"limit", limit}};
     }
@@ -321,8 +323,7 @@ void check_common_grid(const std::vector<ReceiverMetrics>& metrics) {
 
 }  // namespace
 
-void stage_metrics(StagedOutput& out, const std::vector<ReceiverMetrics>& metrics,
-                   const AssessmentOptions& options) {
+std::string metrics_json_text(const std::vector<ReceiverMetrics>& metrics, const AssessmentOptions& options) {
   check_common_grid(metrics);
   json root;
   root["standards"] = standards();
@@ -331,7 +332,13 @@ void stage_metrics(StagedOutput& out, const std::vector<ReceiverMetrics>& metric
   json receivers = json::array();
   for (const auto& m : metrics) receivers.push_back(receiver_json(m));
   root["receivers"] = receivers;
-  out.add("metrics.json", [&](std::ostream& o) { o << root.dump(2) << "\n"; });
+  return root.dump(2);
+}
+
+void stage_metrics(StagedOutput& out, const std::vector<ReceiverMetrics>& metrics,
+                   const AssessmentOptions& options) {
+  const std::string text = metrics_json_text(metrics, options);
+  out.add("metrics.json", [&](std::ostream& o) { o << text << "\n"; });
   out.add("third_octave.csv",
           [&](std::ostream& o) { write_third_octave_csv(o, metrics, options.band_method); });
   out.add("spectra.csv", [&](std::ostream& o) { write_spectra_csv(o, metrics); });

@@ -18,6 +18,7 @@
 // false and the receivers still moving named.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -73,11 +74,14 @@ struct ConvergedSuperposition {
 };
 
 /// The superposition of `loads` at the receivers, at a converged band limit (see the file comment).
-/// Throws InvalidInput for bad options or inputs (halfspace::SuperpositionSpectra's rules).
+/// Throws InvalidInput for bad options or inputs (halfspace::SuperpositionSpectra's rules). With a
+/// `cache`, the Green's functions of an earlier call on the same soil, receivers, sleepers and
+/// time grid are reused (halfspace::SuperpositionGreensCache).
 [[nodiscard]] ConvergedSuperposition converged_superposition(
     const std::vector<SoilLayer>& profile, const halfspace::VerticalLoads& loads,
     const std::vector<Receiver>& receivers, const BandConvergenceOptions& options,
-    const halfspace::WavenumberIntegrationOptions& integration = {});
+    const halfspace::WavenumberIntegrationOptions& integration = {},
+    std::shared_ptr<halfspace::SuperpositionGreensCache> cache = nullptr);
 
 /// The first band limit of the sequence for the options' bands: f₂(last band) / 0.8 [Hz].
 [[nodiscard]] double first_band_limit_hz(const BandConvergenceOptions& options);

@@ -29,7 +29,9 @@ struct CsvTable {
 /// rule (missing column, wrong field count, non-numeric or non-finite value).
 CsvTable read_csv(const std::filesystem::path& path, const std::vector<std::string>& required_columns);
 
-/// Writes `header` and equally long `columns` as CSV with 10 significant digits.
+/// Writes `header` and equally long `columns` as CSV, each number in the shortest form that reads
+/// back to the same double (up to 17 significant digits), so that a stage that reads another's
+/// file (`railvib halfspace --loads`, `railvib assess`) sees exactly the values held in memory.
 void write_csv(std::ostream& out, const std::vector<std::string>& header,
                const std::vector<const std::vector<double>*>& columns);
 
@@ -53,6 +55,14 @@ class StagedOutput {
   std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // tmp, final
   bool committed_ = false;
 };
+
+/// Creates the output folder `dir` (and its parents) before a long run; InvalidInput naming it
+/// as `option` (e.g. `--out = "runs/x": cannot create the output folder: Permission denied`) when
+/// it cannot be created or is not a folder.
+void ensure_output_folder(const std::filesystem::path& dir, const std::string& option = "--out");
+
+/// The whole text of a file (read as bytes); InvalidInput naming the file when it cannot be opened.
+[[nodiscard]] std::string read_text_file(const std::filesystem::path& path);
 
 /// Writes one file atomically (temporary name, then rename).
 void write_file_atomically(const std::filesystem::path& path,

@@ -26,6 +26,8 @@ struct SoilLayer {
   [[nodiscard]] double shear_wave_speed_m_per_s() const;
   /// Compression-wave speed c_P = √(E (1 − ν) / ((1 + ν)(1 − 2ν) ρ)) [m/s].
   [[nodiscard]] double compression_wave_speed_m_per_s() const;
+
+  bool operator==(const SoilLayer&) const = default;
 };
 
 /// A point where the ground motion is wanted. Axes: x along the track, y across, z up.

@@ -50,6 +50,35 @@ struct ReceiverVelocities {
   double force_energy_above_band = 0.0;
 };
 
+/// The Green's functions of a superposition kept for the next one on the same soil, footprint,
+/// receiver-to-centre offsets, integration options and frequency grid: a study that changes only
+/// the vehicle or the track (its speed, its pads) changes the loads' spectra and nothing else, so
+/// each bin's flexibilities are evaluated once (surface_response.hpp, the bulk of the cost). A
+/// SuperpositionSpectra given a cache (use_cache) takes the bins it holds and adds the ones it
+/// evaluates; a cache filled for other inputs is emptied and refilled. The values are the same
+/// bit for bit as without the cache. Not for concurrent use by two superpositions at once.
+class SuperpositionGreensCache {
+ public:
+  /// Bins taken from the cache and bins evaluated into it, since its creation.
+  [[nodiscard]] std::size_t reused_bins() const { return reused_; }
+  [[nodiscard]] std::size_t evaluated_bins() const { return evaluated_; }
+
+ private:
+  friend class SuperpositionSpectra;
+  struct Key {
+    std::vector<SoilLayer> profile;
+    SurfaceLoad footprint;
+    std::vector<Eigen::Vector2d> offsets_m;
+    WavenumberIntegrationOptions options;
+    std::vector<std::complex<double>> omega;
+    bool operator==(const Key&) const = default;
+  };
+  Key key_;
+  std::vector<std::vector<Eigen::Vector3cd>> columns_;  ///< [bin][offset]: the vertical load's column
+  std::vector<char> filled_;                            ///< [bin]
+  std::size_t reused_ = 0, evaluated_ = 0;
+};
+
 /// How the spectra of a superposition become time histories. The defaults are those of
 /// receiver_velocities: the complex-frequency technique with ε = 1e-4 and an amplification of at
 /// most 100, a raised-cosine taper over the top 20 % of the band, the whole window.
@@ -81,6 +110,9 @@ class SuperpositionSpectra {
                        const WavenumberIntegrationOptions& options = {},
                        const SuperpositionSynthesis& synthesis = {});
 
+  /// Takes the Green's functions of earlier superpositions from `cache` and keeps this one's there
+  /// (SuperpositionGreensCache); call before the first extend_to.
+  void use_cache(std::shared_ptr<SuperpositionGreensCache> cache);
   /// Evaluates the bins up to `band_limit_hz` (<= the ceiling) not evaluated yet, in parallel.
   void extend_to(double band_limit_hz);
   /// The highest band limit evaluated so far [Hz] (0 before the first extend_to).
@@ -108,6 +140,9 @@ class SuperpositionSpectra {
   std::vector<std::vector<std::complex<double>>> load_spectra_;  ///< [s][k] on the ceiling's bins
   std::vector<std::complex<double>> omega_;                      ///< the ceiling's bins
   std::shared_ptr<const SurfaceFlexibilities> flexibilities_;
+  SurfaceLoad footprint_;
+  std::vector<Eigen::Vector2d> offsets_;
+  std::shared_ptr<SuperpositionGreensCache> cache_;
   std::size_t evaluated_bins_ = 0;
   std::vector<std::array<std::vector<std::complex<double>>, 3>> spectrum_;  ///< [j][c][k]
 };
@@ -115,10 +150,9 @@ class SuperpositionSpectra {
 /// The velocities at `receivers` (surface points only) for the loads, band-limited to
 /// `band_limit_hz` with a raised-cosine taper over its top 20 % (SuperpositionSpectra at one
 /// band). Throws InvalidInput for receivers below the surface or on a point load.
-[[nodiscard]] ReceiverVelocities receiver_velocities(const std::vector<SoilLayer>& profile,
-                                                     const VerticalLoads& loads,
-                                                     const std::vector<Receiver>& receivers,
-                                                     double band_limit_hz,
-                                                     const WavenumberIntegrationOptions& options = {});
+[[nodiscard]] ReceiverVelocities receiver_velocities(
+    const std::vector<SoilLayer>& profile, const VerticalLoads& loads, const std::vector<Receiver>& receivers,
+    double band_limit_hz, const WavenumberIntegrationOptions& options = {},
+    std::shared_ptr<SuperpositionGreensCache> cache = nullptr);
 
 }  // namespace railvib::halfspace

@@ -31,6 +31,8 @@ struct SurfaceLoad {
   double length_m = 0.0;  ///< rectangle: side along the direction at angle_rad from x
   double width_m = 0.0;   ///< rectangle: the other side
   double angle_rad = 0.0;
+
+  bool operator==(const SurfaceLoad&) const = default;
 };
 
 /// The load of a [halfspace] block.

@@ -51,6 +51,8 @@ struct WavenumberIntegrationOptions {
   /// For a disc of radius a, k_max >= this / a: the disc's shape factor 2J₁(ka)/(ka) and the
   /// near field of a receiver on the disc need it; >= 1.
   double disc_kmax_radii = 60.0;
+
+  bool operator==(const WavenumberIntegrationOptions&) const = default;
 };
 
 enum class AxisymmetricShape { point, disc };

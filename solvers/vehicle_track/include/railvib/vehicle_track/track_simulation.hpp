@@ -4,6 +4,7 @@
 
 #include <array>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,10 @@ struct RunInfo {
   double wall_time_s = 0.0;  ///< of the whole command up to writing
   int threads = 1;
 };
+
+/// Every value the run used, block by block, under the case-file key names (run.json's
+/// resolved_case).
+[[nodiscard]] nlohmann::json resolved_track_case(const TrackCase& track_case);
 
 /// Writes sleeper_forces.csv, sleepers.csv, vehicle.csv, summary.json and run.json (version,
 /// revision, the resolved case with every value used, wall time, threads) into `directory`,

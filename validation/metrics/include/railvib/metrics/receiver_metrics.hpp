@@ -121,6 +121,9 @@ void write_metrics(const std::vector<ReceiverMetrics>& metrics, const Assessment
 /// The same files added to a caller's staged output (committed with its other files).
 void stage_metrics(StagedOutput& out, const std::vector<ReceiverMetrics>& metrics,
                    const AssessmentOptions& options);
+/// The text of metrics.json (indented by 2), for a client that keeps the metrics in memory.
+[[nodiscard]] std::string metrics_json_text(const std::vector<ReceiverMetrics>& metrics,
+                                            const AssessmentOptions& options);
 
 /// A short table, one line per receiver: PPV of the vector [mm/s] with f_dom, KB_Fmax, KB_FTr, the
 /// largest one-third-octave level [dB re 1e-9 m/s] with its band and component, and the verdicts.

@@ -12,9 +12,12 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "commands/verb_table.hpp"
 #include "railvib/common/case_reader.hpp"
 #include "railvib/common/errors.hpp"
 #include "railvib/common/shared_blocks.hpp"
+#include "railvib/common/timing.hpp"
+#include "railvib/pipeline/case.hpp"
 #include "railvib/validation/domain_size_study.hpp"
 #include "railvib/validation/lysmer_absorption.hpp"
 #include "validation_suite.hpp"
@@ -34,7 +37,7 @@ DomainSizeStudySpec read_domain_size_case(const std::string& case_file, bool qui
   CaseTable root = document.root();
   const auto layers = read_soil_layers(root);
   validation::read_domain_size_block(root, quick, spec);
-  skip_case_blocks(root);
+  pipeline::skip_case_blocks(root, pipeline::CaseBlocks::soil | pipeline::CaseBlocks::domain_size);
   root.reject_unknown_keys();
   document.throw_if_errors();
   if (layers.empty()) {
@@ -124,7 +127,7 @@ validation::CaseReport run_lysmer_absorption_case(const std::filesystem::path& s
   fe.kind = "scatter";
   report.figures.push_back(fe);
   report.summary = verdict.conclusion + " " + verdict.claim;
-  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.wall_time_s = seconds_since(start);
   spdlog::info(
       "wrote lysmer_absorption.json, lysmer_absorption_analytic.csv and lysmer_absorption_fe.csv in {} "
       "({:.1f} s FE)",
@@ -167,6 +170,28 @@ int run_validate(const ValidateArgs& args) {
         args.case_file));
   }
   return run_validation_suite(args);
+}
+
+VerbAction define_validate(CLI::App& command) {
+  auto args = std::make_shared<ValidateArgs>();
+  command
+      .add_option("--case", args->case_name,
+                  "One case: lamb (halfspace vs Pekeris), fe-halfspace (3D FE vs halfspace, homogeneous "
+                  "and layered), domain-size (Fig. 4), lysmer-absorption (Fig. 2), falling-weight (Fig. "
+                  "5), tram (Figs. 6-9, both soil methods), calibration (synthesize and fit back); "
+                  "default: every case")
+      ->check(CLI::IsMember({"lamb", "fe-halfspace", "domain-size", "lysmer-absorption", "falling-weight",
+                             "tram", "calibration"}));
+  command
+      .add_option("CASE", args->case_file,
+                  "Case file (TOML): domain-size takes its soil ([[soil.layers]]) and [domain_size] block "
+                  "(default: the paper's validation soil); tram runs it (default: the embedded T2000 case)")
+      ->check(CLI::ExistingFile);
+  command.add_flag(
+      "--quick", args->quick,
+      "The CI variant: coarser meshes, fewer frequencies, angles and domain sizes, shorter records");
+  command.add_option("--out", args->out_dir, "Output folder")->required();
+  return [args] { return run_validate(*args); };
 }
 
 }  // namespace railvib::app

@@ -14,41 +14,18 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "default_case.hpp"
-#include "railvib/common/case_reader.hpp"
+#include "commands/verb_table.hpp"
 #include "railvib/common/errors.hpp"
-#include "railvib/common/shared_blocks.hpp"
-#include "railvib/metrics/assessment_options.hpp"
 #include "railvib/metrics/receiver_metrics.hpp"
 #include "railvib/metrics/receivers_csv.hpp"
+#include "railvib/pipeline/assess_stage.hpp"
+#include "railvib/pipeline/case.hpp"
 
 namespace railvib::app {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct AssessmentCase {
-  std::string source;
-  std::vector<Receiver> receivers;
-  metrics::AssessmentOptions options;
-};
-
-/// The receivers and the [assessment] block of the case; every other block is another command's.
-AssessmentCase read_assessment_case(const std::string& case_file) {
-  CaseDocument document = case_file.empty() ? CaseDocument::parse_string(kDefaultCase, kDefaultCaseName)
-                                            : CaseDocument::parse_file(case_file);
-  if (case_file.empty()) spdlog::info("no --case given: receiver positions and options of the embedded case");
-  CaseTable root = document.root();
-  AssessmentCase c;
-  c.source = document.source_name();
-  c.receivers = read_receivers(root);
-  c.options = metrics::read_assessment_block(root);
-  skip_case_blocks(root);
-  root.reject_unknown_keys();
-  document.throw_if_errors();
-  return c;
-}
 
 /// RUN_DIR/receivers.csv, else RUN_DIR/soil/receivers.csv.
 fs::path receivers_file(const fs::path& run_dir) {
@@ -68,7 +45,9 @@ int run_assess(const AssessArgs& args) {
   if (!fs::is_directory(run_dir)) {
     throw InvalidInput(fmt::format("RUN_DIR = \"{}\": not a folder", args.run_dir));
   }
-  const AssessmentCase c = read_assessment_case(args.case_file);
+  if (args.case_file.empty())
+    spdlog::info("no --case given: receiver positions and options of the embedded case");
+  const pipeline::Case c = pipeline::read_case(args.case_file, case_blocks_of("assess"));
   const fs::path csv = receivers_file(run_dir);
   std::vector<metrics::ReceiverRecord> records = metrics::read_receiver_records(csv);
   for (auto& record : records) {
@@ -88,19 +67,28 @@ int run_assess(const AssessArgs& args) {
   }
   spdlog::info("{}: {} receivers, {} samples at dt = {:.6g} s", csv.string(), records.size(),
                records.front().vz_m_per_s.size(), records.front().dt_s);
-  std::vector<metrics::ReceiverMetrics> results;
-  for (const auto& record : records) {
-    try {
-      results.push_back(metrics::compute_receiver_metrics(record, c.options));
-    } catch (const InvalidInput& e) {
-      throw InvalidInput(fmt::format("{}: {}", csv.string(), e.what()));
-    }
-  }
-  metrics::write_metrics(results, c.options, run_dir);
-  std::fputs(metrics::summary_table(results, c.options).c_str(), stdout);
+  const auto results = pipeline::assess(records, c.assessment, csv.string());
+  metrics::write_metrics(results, c.assessment, run_dir);
+  std::fputs(metrics::summary_table(results, c.assessment).c_str(), stdout);
   spdlog::info("wrote metrics.json, third_octave.csv, spectra.csv, kb_f.csv, running_rms_wm.csv in {}",
                run_dir.string());
   return 0;
+}
+
+VerbAction define_assess(CLI::App& command) {
+  auto args = std::make_shared<AssessArgs>();
+  command
+      .add_option("RUN_DIR", args->run_dir,
+                  "A run folder with receivers.csv (`railvib halfspace --loads`, `railvib soil`) or "
+                  "soil/receivers.csv (`railvib simulate`)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  command
+      .add_option(
+          "--case", args->case_file,
+          "The run's case: receiver positions and the [assessment] block (default: the embedded case)")
+      ->check(CLI::ExistingFile);
+  return [args] { return run_assess(*args); };
 }
 
 }  // namespace railvib::app

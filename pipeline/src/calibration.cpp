@@ -20,22 +20,23 @@
 #include <numbers>
 #include <sstream>
 
-#include "commands.hpp"
-#include "default_case.hpp"
-#include "git_revision.hpp"
 #include "railvib/common/case_editor.hpp"
 #include "railvib/common/case_reader.hpp"
 #include "railvib/common/csv.hpp"
 #include "railvib/common/errors.hpp"
+#include "railvib/common/json_number.hpp"
 #include "railvib/common/shared_blocks.hpp"
 #include "railvib/identification/measurements.hpp"
 #include "railvib/identification/soil_fit.hpp"
 #include "railvib/identification/track_fit.hpp"
 #include "railvib/identification/uff58.hpp"
+#include "railvib/pipeline/calibration.hpp"
+#include "railvib/pipeline/case.hpp"
+#include "railvib/pipeline/track_stage.hpp"
 #include "railvib/vehicle_track/case_blocks.hpp"
 #include "railvib/vehicle_track/receptance.hpp"
 
-namespace railvib::app {
+namespace railvib::pipeline {
 
 namespace id = railvib::identification;
 namespace vt = railvib::vehicle_track;
@@ -50,7 +51,7 @@ struct CaseText {
 };
 
 CaseText load_case_text(const std::string& case_file) {
-  if (case_file.empty()) return {kDefaultCase, kDefaultCaseName, fs::current_path()};
+  if (case_file.empty()) return {default_case_text(), default_case_name(), fs::current_path()};
   return {read_text_file(case_file), case_file, fs::absolute(case_file).parent_path()};
 }
 
@@ -76,8 +77,6 @@ std::string toml_string(const std::string& s) {
 }
 
 std::string toml_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : "nan"; }
-
-nlohmann::json json_number(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
 /// One fitted parameter of the record.
 struct FittedValue {
@@ -126,14 +125,14 @@ nlohmann::json fit_record_json(const std::string& kind,
     params.push_back({{"name", v.name},
                       {"initial", v.initial},
                       {"fitted", v.fitted},
-                      {"standard_deviation", json_number(v.standard_deviation)},
+                      {"standard_deviation", finite_or_null(v.standard_deviation)},
                       {"identifiable", v.identifiable}});
   }
   j["parameters"] = params;
   nlohmann::json corr = nlohmann::json::array();
   for (Eigen::Index r = 0; r < correlation.rows(); ++r) {
     nlohmann::json row = nlohmann::json::array();
-    for (Eigen::Index k = 0; k < correlation.cols(); ++k) row.push_back(json_number(correlation(r, k)));
+    for (Eigen::Index k = 0; k < correlation.cols(); ++k) row.push_back(finite_or_null(correlation(r, k)));
     corr.push_back(row);
   }
   j["correlation"] = corr;
@@ -153,11 +152,7 @@ std::string calibrated_case(const CaseText& c, const std::string& what,
 
 void write_outputs(const fs::path& out_file, const std::string& case_text, const nlohmann::json& fit) {
   const fs::path dir = out_file.has_parent_path() ? out_file.parent_path() : fs::path(".");
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec)
-    throw InvalidInput(fmt::format("--out {}: cannot create the folder {}: {}", out_file.string(),
-                                   dir.string(), ec.message()));
+  ensure_output_folder(dir, fmt::format("the folder of --out {}", out_file.string()));
   StagedOutput out(dir);
   out.add(out_file.filename().string(), [&](std::ostream& o) { o << case_text; });
   out.add("fit.json", [&](std::ostream& o) { o << fit.dump(2) << "\n"; });
@@ -178,19 +173,10 @@ bool is_uff(const fs::path& path) {
 
 }  // namespace
 
-int run_calibrate_track(const CalibrateTrackArgs& args) {
-  const CaseText c = load_case_text(args.case_file);
-  CaseDocument document = CaseDocument::parse_string(c.text, c.name);
-  CaseTable root = document.root();
-  const vt::TrackCase track_case = vt::read_track_case(document, root);
-  skip_case_blocks(root);
-  root.reject_unknown_keys();
-  document.throw_if_errors();
+namespace {
 
-  const fs::path measurement = args.receptance_file;
-  const id::MeasuredReceptance measured = is_uff(measurement)
-                                              ? id::read_receptance_uff(measurement, args.uff_record)
-                                              : id::read_receptance_csv(measurement);
+/// The track fit's options from the command's: band, position, sleeper mass, stated noise.
+id::TrackFitOptions track_fit_options(const CalibrateTrackOptions& args, const vt::TrackCase& track_case) {
   id::TrackFitOptions options;
   options.fmin_hz = args.fmin_hz.value_or(options.fmin_hz);
   options.fmax_hz = args.fmax_hz.value_or(options.fmax_hz);
@@ -206,11 +192,11 @@ int run_calibrate_track(const CalibrateTrackArgs& args) {
     options.magnitude_weight = 1.0 / options.magnitude_noise;
     options.phase_weight = 1.0 / options.phase_noise_rad;
   }
-  spdlog::info("calibrate track: {} points from {}, band {}–{} Hz, receptance at the {}",
-               measured.frequency_hz.size(), measured.source, options.fmin_hz, options.fmax_hz,
-               vt::to_string(options.position));
-  const id::TrackFitResult fit =
-      id::fit_track(track_case.track, measured.frequency_hz, measured.receptance_m_per_n, options);
+  return options;
+}
+
+/// The fit's report on stdout and its warnings (a poor fit, parameters the data cannot determine).
+void report_track_fit(const id::TrackFitResult& fit) {
   std::printf("%s\n", fit.brief_report().c_str());
   if (fit.poor_fit) spdlog::warn("calibrate track: POOR FIT: {}", fit.poor_fit_reason);
   for (std::size_t j = 0; j < fit.parameter_names.size(); ++j) {
@@ -218,22 +204,20 @@ int run_calibrate_track(const CalibrateTrackArgs& args) {
       spdlog::warn("calibrate track: {} is not identifiable from these data (see the correlations)",
                    fit.parameter_names[j]);
   }
+}
 
-  std::vector<FittedValue> values;
-  for (std::size_t j = 0; j < fit.parameter_names.size(); ++j) {
-    values.push_back({"track." + fit.parameter_names[j], fit.parameter_names[j], fit.initial_values[j],
-                      fit.final_values[j], fit.standard_deviations[j],
-                      static_cast<bool>(fit.identifiable[j])});
-  }
-  const Eigen::MatrixXd correlation = or_nan(fit.correlation, values.size());
-  const std::vector<std::pair<std::string, std::string>> items{
+/// The [calibration.track] record's items.
+std::vector<std::pair<std::string, std::string>> track_record_items(const id::TrackFitResult& fit,
+                                                                    const id::MeasuredReceptance& measured,
+                                                                    vt::ReceptancePosition position) {
+  return {
       {"method",
        toml_string("railvib calibrate track: Ceres Levenberg-Marquardt on ln p, log-magnitude and phase "
                    "residuals")},
       {"measurement", toml_string(measured.source)},
       {"date", toml_string(utc_now())},
-      {"railvib", toml_string(fmt::format("{} ({})", RAILVIB_VERSION, kGitRevision))},
-      {"position", toml_string(vt::to_string(options.position))},
+      {"railvib", toml_string(fmt::format("{} ({})", RAILVIB_VERSION, git_revision()))},
+      {"position", toml_string(vt::to_string(position))},
       {"band_hz", fmt::format("[{}, {}]", toml_number(fit.band_min_hz), toml_number(fit.band_max_hz))},
       {"frequencies", std::to_string(fit.frequency_count)},
       {"cost", toml_number(fit.final_cost)},
@@ -248,28 +232,60 @@ int run_calibrate_track(const CalibrateTrackArgs& args) {
       {"poor_fit", fit.poor_fit ? "true" : "false"},
       {"poor_fit_reason", toml_string(fit.poor_fit_reason)},
   };
-  const std::string text =
-      calibrated_case(c, "track", values, record_table("track", items, values, correlation));
+}
 
-  // fit.json: the record and the curves (measured and fitted receptance over the measurement).
-  nlohmann::json j = fit_record_json("track", items, values, correlation);
-  j["termination"] = fit.termination_message;
-  j["initial_guess_notes"] = fit.initial_guess_notes;
-  const id::TrackReceptanceModel model(fit.fitted, options.position);
+/// fit.json's curves: the measured and the fitted receptance over the measurement's frequencies.
+nlohmann::json receptance_curves(const id::TrackFitResult& fit, const id::MeasuredReceptance& measured,
+                                 vt::ReceptancePosition position) {
+  const id::TrackReceptanceModel model(fit.fitted, position);
   const std::vector<std::complex<double>> fitted_alpha = model.receptance_m_per_n(measured.frequency_hz);
   std::vector<double> mre, mim, fre, fim;
   for (std::size_t i = 0; i < measured.frequency_hz.size(); ++i) {
-    const std::complex<double> a = fitted_alpha[i];
     mre.push_back(measured.receptance_m_per_n[i].real());
     mim.push_back(measured.receptance_m_per_n[i].imag());
-    fre.push_back(a.real());
-    fim.push_back(a.imag());
+    fre.push_back(fitted_alpha[i].real());
+    fim.push_back(fitted_alpha[i].imag());
   }
-  j["curves"] = {{"frequency_hz", measured.frequency_hz},
-                 {"measured_re_m_per_n", mre},
-                 {"measured_im_m_per_n", mim},
-                 {"fitted_re_m_per_n", fre},
-                 {"fitted_im_m_per_n", fim}};
+  return {{"frequency_hz", measured.frequency_hz},
+          {"measured_re_m_per_n", mre},
+          {"measured_im_m_per_n", mim},
+          {"fitted_re_m_per_n", fre},
+          {"fitted_im_m_per_n", fim}};
+}
+
+}  // namespace
+
+int calibrate_track(const CalibrateTrackOptions& args) {
+  // 1. The case's track (the start), the measurement and the fit's options.
+  const CaseText c = load_case_text(args.case_file);
+  const vt::TrackCase track_case = parse_case(c.text, c.name, c.directory, kCalibrateTrackBlocks).track;
+  const fs::path measurement = args.receptance_file;
+  const id::MeasuredReceptance measured = is_uff(measurement)
+                                              ? id::read_receptance_uff(measurement, args.uff_record)
+                                              : id::read_receptance_csv(measurement);
+  const id::TrackFitOptions options = track_fit_options(args, track_case);
+  spdlog::info("calibrate track: {} points from {}, band {}–{} Hz, receptance at the {}",
+               measured.frequency_hz.size(), measured.source, options.fmin_hz, options.fmax_hz,
+               vt::to_string(options.position));
+  // 2. The fit.
+  const id::TrackFitResult fit =
+      id::fit_track(track_case.track, measured.frequency_hz, measured.receptance_m_per_n, options);
+  report_track_fit(fit);
+  // 3. The calibrated case and fit.json.
+  std::vector<FittedValue> values;
+  for (std::size_t j = 0; j < fit.parameter_names.size(); ++j) {
+    values.push_back({"track." + fit.parameter_names[j], fit.parameter_names[j], fit.initial_values[j],
+                      fit.final_values[j], fit.standard_deviations[j],
+                      static_cast<bool>(fit.identifiable[j])});
+  }
+  const Eigen::MatrixXd correlation = or_nan(fit.correlation, values.size());
+  const auto items = track_record_items(fit, measured, options.position);
+  const std::string text =
+      calibrated_case(c, "track", values, record_table("track", items, values, correlation));
+  nlohmann::json j = fit_record_json("track", items, values, correlation);
+  j["termination"] = fit.termination_message;
+  j["initial_guess_notes"] = fit.initial_guess_notes;
+  j["curves"] = receptance_curves(fit, measured, options.position);
   write_outputs(args.out_file, text, j);
   spdlog::info("wrote {} and fit.json", args.out_file);
   return 0;
@@ -278,7 +294,7 @@ int run_calibrate_track(const CalibrateTrackArgs& args) {
 namespace {
 
 /// The rules of calibrate soil's band options, each naming its flag (InvalidInput, exit 2).
-void throw_if_bad_band_options(const CalibrateSoilArgs& args) {
+void throw_if_bad_band_options(const CalibrateSoilOptions& args) {
   std::string bad;
   const auto frequency = [&](const char* flag, double v, const char* zero) {
     if (!(v >= 0.0 && std::isfinite(v)))
@@ -295,27 +311,16 @@ void throw_if_bad_band_options(const CalibrateSoilArgs& args) {
   if (!bad.empty()) throw InvalidInput("calibrate soil: " + bad.substr(0, bad.size() - 1));
 }
 
-}  // namespace
-
-int run_calibrate_soil(const CalibrateSoilArgs& args) {
-  const CaseText c = load_case_text(args.case_file);
-  CaseDocument document = CaseDocument::parse_string(c.text, c.name);
-  CaseTable root = document.root();
-  const std::vector<SoilLayer> layers = read_soil_layers(root);
-  skip_case_blocks(root);
-  root.reject_unknown_keys();
-  document.throw_if_errors();
-  if (layers.size() < 2) {
-    throw InvalidInput(
-        fmt::format("{}: [[soil.layers]] has {} layer(s): the soil fit needs a top layer over a halfspace "
-                    "(at least 2 layers) as its start",
-                    c.name, layers.size()));
-  }
-  const id::PpvMeasurement ppv = id::read_ppv_csv(args.ppv_file);
-  // One observation per row; the rows may mix components (a triaxial geophone gives z and x at
-  // each distance), all fitted jointly from one forward model per evaluation.
+/// The rows of a PPV file as observations (a triaxial geophone gives z and x at each distance:
+/// the rows may mix components, all fitted jointly), the components present in the order of their
+/// first row, and how many of each ("8 z, 8 x").
+struct PpvObservations {
   std::vector<id::PpvObservation> observations;
-  std::string components;  // the codes present, in the order of their first row
+  std::string components, counts;
+};
+
+PpvObservations ppv_observations(const id::PpvMeasurement& ppv) {
+  PpvObservations out;
   for (std::size_t i = 0; i < ppv.distance_m.size(); ++i) {
     if (ppv.component[i] == 'y') {
       throw InvalidInput(
@@ -325,29 +330,39 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
                       ppv.source, ppv.lines[i]));
     }
     const id::PpvObservation o{ppv.distance_m[i], id::ppv_component(ppv.component[i])};
-    observations.push_back(o);
+    out.observations.push_back(o);
     const char code = id::ppv_component_code(o.component);
-    if (components.find(code) == std::string::npos) components += code;
+    if (out.components.find(code) == std::string::npos) out.components += code;
   }
-  std::string component_counts;
-  for (char code : components) {
+  for (char code : out.components) {
     const auto count = std::count_if(
-        observations.begin(), observations.end(),
+        out.observations.begin(), out.observations.end(),
         [&](const id::PpvObservation& o) { return id::ppv_component_code(o.component) == code; });
-    component_counts += fmt::format("{}{} {}", component_counts.empty() ? "" : ", ", count, code);
+    out.counts += fmt::format("{}{} {}", out.counts.empty() ? "" : ", ", count, code);
   }
+  return out;
+}
+
+/// The drop: the modelled one of the options, or the measured force history (--force).
+id::FallingWeightLoad falling_weight_load(const CalibrateSoilOptions& args, std::string& force_source) {
   id::FallingWeightLoad load;
   load.drop_mass_kg = args.drop_mass_kg;
   load.drop_height_m = args.drop_height_m;
   load.contact_stiffness_n_per_m = args.contact_stiffness_n_per_m;
   load.plate_radius_m = args.plate_radius_m;
-  std::string force_source = "modelled drop";
+  force_source = "modelled drop";
   if (!args.force_file.empty()) {
     const id::ForceHistory force = id::read_force_history_csv(args.force_file);
     load.dt_s = force.dt_s;
     load.force_n = force.force_n;
     force_source = force.source;
   }
+  return load;
+}
+
+/// The soil fit's options: the damping fitted (--fit-damping), the noise, the recorder's filters,
+/// the band.
+id::SoilFitOptions soil_fit_options(const CalibrateSoilOptions& args) {
   id::SoilFitOptions options;
   if (args.fit_damping == "common") {
     options.parameters.push_back(id::SoilParameter::damping_factor);
@@ -365,9 +380,11 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
   options.model.lowpass_hz = args.lowpass_hz;
   options.model.highpass_hz = args.highpass_hz;
   options.model.band_limit_hz = args.band_hz;
-  spdlog::info("calibrate soil: {} PPV values from {} ({}), load: {}", ppv.distance_m.size(), ppv.source,
-               component_counts, force_source);
-  const id::SoilFitResult fit = id::fit_soil(layers, load, observations, ppv.ppv_m_per_s, options);
+  return options;
+}
+
+/// The fit's band and cost in the log, its report on stdout, its warnings.
+void report_soil_fit(const id::SoilFitResult& fit) {
   spdlog::info("calibrate soil: the model's band {:.4g} Hz ({}), {} forward evaluations of {:.2f} s",
                fit.band_limit_hz,
                fit.band_automatic
@@ -377,37 +394,37 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
   std::printf("%s\n", fit.brief_report().c_str());
   if (fit.poor_fit) spdlog::warn("calibrate soil: POOR FIT: {}", fit.poor_fit_reason);
   if (!fit.identifiability_message.empty()) spdlog::warn("calibrate soil: {}", fit.identifiability_message);
+}
 
-  // Where each parameter lives in the case.
-  const std::size_t last = layers.size() - 1;
+/// The case key of a fitted soil parameter.
+std::string soil_key_path(id::SoilParameter p, std::size_t last_layer) {
+  switch (p) {
+    case id::SoilParameter::top_youngs_modulus:
+      return "soil.layers[0].youngs_modulus_pa";
+    case id::SoilParameter::top_thickness:
+      return "soil.layers[0].thickness_m";
+    case id::SoilParameter::halfspace_youngs_modulus:
+      return fmt::format("soil.layers[{}].youngs_modulus_pa", last_layer);
+    case id::SoilParameter::damping_factor:  // recorded as the top layer's ratio
+    case id::SoilParameter::top_damping_ratio:
+      return "soil.layers[0].damping_ratio";
+    case id::SoilParameter::halfspace_damping_ratio:
+      return fmt::format("soil.layers[{}].damping_ratio", last_layer);
+  }
+  return {};
+}
+
+/// The fitted values with their keys; with a common damping factor also the damping ratios of the
+/// layers below the first (`extra`: every layer's ratio is its start value times the factor).
+std::vector<FittedValue> soil_fitted_values(const std::vector<SoilLayer>& layers,
+                                            const id::SoilFitOptions& options, const id::SoilFitResult& fit,
+                                            std::vector<CaseValue>& extra) {
   std::vector<FittedValue> values;
-  std::vector<CaseValue> extra;  // the damping ratio of the layers after the first
   for (std::size_t k = 0; k < options.parameters.size(); ++k) {
-    std::string path;
-    switch (options.parameters[k]) {
-      case id::SoilParameter::top_youngs_modulus:
-        path = "soil.layers[0].youngs_modulus_pa";
-        break;
-      case id::SoilParameter::top_thickness:
-        path = "soil.layers[0].thickness_m";
-        break;
-      case id::SoilParameter::halfspace_youngs_modulus:
-        path = fmt::format("soil.layers[{}].youngs_modulus_pa", last);
-        break;
-      case id::SoilParameter::damping_factor:
-        // Recorded as the top layer's ratio; every layer's ratio is its start value times the factor.
-        path = "soil.layers[0].damping_ratio";
-        for (std::size_t l = 1; l < layers.size(); ++l)
-          extra.push_back({fmt::format("soil.layers[{}].damping_ratio", l), fit.profile[l].damping_ratio});
-        break;
-      case id::SoilParameter::top_damping_ratio:
-        path = "soil.layers[0].damping_ratio";
-        break;
-      case id::SoilParameter::halfspace_damping_ratio:
-        path = fmt::format("soil.layers[{}].damping_ratio", last);
-        break;
-    }
+    const std::string path = soil_key_path(options.parameters[k], layers.size() - 1);
     if (options.parameters[k] == id::SoilParameter::damping_factor) {
+      for (std::size_t l = 1; l < layers.size(); ++l)
+        extra.push_back({fmt::format("soil.layers[{}].damping_ratio", l), fit.profile[l].damping_ratio});
       // The record holds the top layer's ratio, f β₁ (σ of ln β₁ = σ of ln f).
       const double fitted = fit.profile.front().damping_ratio;
       values.push_back({path, "top_damping_ratio_times_common_factor", layers.front().damping_ratio, fitted,
@@ -417,15 +434,23 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
     values.push_back({path, fit.names[k], fit.initial[k], fit.value[k], fit.standard_deviation[k],
                       static_cast<bool>(fit.identifiable[k])});
   }
-  const Eigen::MatrixXd correlation = or_nan(fit.correlation, values.size());
-  const std::vector<std::pair<std::string, std::string>> items{
+  return values;
+}
+
+/// The [calibration.soil] record's items.
+std::vector<std::pair<std::string, std::string>> soil_record_items(const id::SoilFitResult& fit,
+                                                                   const CalibrateSoilOptions& args,
+                                                                   const id::PpvMeasurement& ppv,
+                                                                   const PpvObservations& observed,
+                                                                   const std::string& force_source) {
+  return {
       {"method",
        toml_string("railvib calibrate soil: Ceres Levenberg-Marquardt on ln p, residuals ln(PPV_model / "
                    "PPV_measured), layered halfspace forward model")},
       {"measurement", toml_string(ppv.source)},
       {"force", toml_string(force_source)},
-      {"component", toml_string(fmt::format("{}", fmt::join(components, "+")))},
-      {"points", std::to_string(observations.size())},
+      {"component", toml_string(fmt::format("{}", fmt::join(observed.components, "+")))},
+      {"points", std::to_string(observed.observations.size())},
       {"band_limit_hz", toml_number(fit.band_limit_hz)},
       {"band",
        toml_string(fit.band_automatic
@@ -438,7 +463,7 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
       {"lowpass_hz", toml_number(args.lowpass_hz)},
       {"highpass_hz", toml_number(args.highpass_hz)},
       {"date", toml_string(utc_now())},
-      {"railvib", toml_string(fmt::format("{} ({})", RAILVIB_VERSION, kGitRevision))},
+      {"railvib", toml_string(fmt::format("{} ({})", RAILVIB_VERSION, git_revision()))},
       {"cost", toml_number(fit.cost)},
       {"rms_residual_db", toml_number(fit.rms_residual_db)},
       {"iterations", std::to_string(fit.iterations)},
@@ -448,30 +473,64 @@ int run_calibrate_soil(const CalibrateSoilArgs& args) {
       {"poor_fit_reason", toml_string(fit.poor_fit_reason)},
       {"identifiability", toml_string(fit.identifiability_message)},
   };
-  std::string text = calibrated_case(c, "soil", values, record_table("soil", items, values, correlation));
-  if (!extra.empty()) text = with_case_values(text, c.name, extra);
+}
 
-  nlohmann::json j = fit_record_json("soil", items, values, correlation);
+/// fit.json's parts beyond the record: the search, the profile's interval in SI units (the
+/// reported σ of ln p is the larger of the covariance's and half the profile's half-widths,
+/// soil_fit.hpp "Profile"), and the measured and fitted curves.
+void add_soil_fit_details(nlohmann::json& j, const id::SoilFitResult& fit, const id::PpvMeasurement& ppv,
+                          const PpvObservations& observed) {
   j["termination"] = fit.ceres_message;
   j["search"] = fit.search_log;
   j["forward_evaluations"] = fit.forward_evaluations;
-  // The reported σ of ln p is the larger of the covariance's and half the profile's half-widths
-  // (soil_fit.hpp, "Profile"); the profile's interval itself, in SI units.
   nlohmann::json interval = nlohmann::json::array();
   for (std::size_t k = 0; k < fit.profile_lower_ln.size(); ++k) {
     interval.push_back({{"name", fit.names[k]},
-                        {"lower", json_number(fit.value[k] * std::exp(-fit.profile_lower_ln[k]))},
-                        {"upper", json_number(fit.value[k] * std::exp(fit.profile_upper_ln[k]))}});
+                        {"lower", finite_or_null(fit.value[k] * std::exp(-fit.profile_lower_ln[k]))},
+                        {"upper", finite_or_null(fit.value[k] * std::exp(fit.profile_upper_ln[k]))}});
   }
   j["profile_interval_delta_chi_square_4"] = interval;
   std::vector<std::string> point_components;
-  for (const id::PpvObservation& o : observations)
+  for (const id::PpvObservation& o : observed.observations)
     point_components.emplace_back(1, id::ppv_component_code(o.component));
   j["curves"] = {{"distance_m", ppv.distance_m},
                  {"component", point_components},
                  {"measured_ppv_m_per_s", ppv.ppv_m_per_s},
                  {"fitted_ppv_m_per_s", fit.model_ppv_m_per_s},
                  {"residual_ln", fit.residual_ln}};
+}
+
+}  // namespace
+
+int calibrate_soil(const CalibrateSoilOptions& args) {
+  // 1. The case's soil (the start: a top layer over a halfspace), the measurement, the load.
+  const CaseText c = load_case_text(args.case_file);
+  const std::vector<SoilLayer> layers = parse_case(c.text, c.name, c.directory, kCalibrateSoilBlocks).layers;
+  if (layers.size() < 2) {
+    throw InvalidInput(
+        fmt::format("{}: [[soil.layers]] has {} layer(s): the soil fit needs a top layer over a halfspace "
+                    "(at least 2 layers) as its start",
+                    c.name, layers.size()));
+  }
+  const id::PpvMeasurement ppv = id::read_ppv_csv(args.ppv_file);
+  const PpvObservations observed = ppv_observations(ppv);
+  std::string force_source;
+  const id::FallingWeightLoad load = falling_weight_load(args, force_source);
+  const id::SoilFitOptions options = soil_fit_options(args);
+  spdlog::info("calibrate soil: {} PPV values from {} ({}), load: {}", ppv.distance_m.size(), ppv.source,
+               observed.counts, force_source);
+  // 2. The fit.
+  const id::SoilFitResult fit = id::fit_soil(layers, load, observed.observations, ppv.ppv_m_per_s, options);
+  report_soil_fit(fit);
+  // 3. The calibrated case and fit.json.
+  std::vector<CaseValue> extra;
+  const std::vector<FittedValue> values = soil_fitted_values(layers, options, fit, extra);
+  const Eigen::MatrixXd correlation = or_nan(fit.correlation, values.size());
+  const auto items = soil_record_items(fit, args, ppv, observed, force_source);
+  std::string text = calibrated_case(c, "soil", values, record_table("soil", items, values, correlation));
+  if (!extra.empty()) text = with_case_values(text, c.name, extra);
+  nlohmann::json j = fit_record_json("soil", items, values, correlation);
+  add_soil_fit_details(j, fit, ppv, observed);
   write_outputs(args.out_file, text, j);
   spdlog::info("wrote {} and fit.json", args.out_file);
   return 0;
@@ -489,13 +548,8 @@ void write_readme(StagedOutput& out, const std::string& text) {
   out.add("README.md", [&](std::ostream& o) { o << text; });
 }
 
-int synthesize_track(const CaseText& c, const SynthesizeArgs& args) {
-  CaseDocument document = CaseDocument::parse_string(c.text, c.name);
-  CaseTable root = document.root();
-  const vt::TrackCase track_case = vt::read_track_case(document, root);
-  skip_case_blocks(root);
-  root.reject_unknown_keys();
-  document.throw_if_errors();
+int synthesize_track(const CaseText& c, const SynthesizeOptions& args) {
+  const vt::TrackCase track_case = parse_case(c.text, c.name, c.directory, kSynthesizeBlocks).track;
   const vt::TrackModel& truth = track_case.track;
   const vt::ReceptanceOptions& grid = track_case.receptance;
   std::vector<double> f;
@@ -573,13 +627,8 @@ int synthesize_track(const CaseText& c, const SynthesizeArgs& args) {
   return 0;
 }
 
-int synthesize_soil(const CaseText& c, const SynthesizeArgs& args) {
-  CaseDocument document = CaseDocument::parse_string(c.text, c.name);
-  CaseTable root = document.root();
-  const std::vector<SoilLayer> truth = read_soil_layers(root);
-  skip_case_blocks(root);
-  root.reject_unknown_keys();
-  document.throw_if_errors();
+int synthesize_soil(const CaseText& c, const SynthesizeOptions& args) {
+  const std::vector<SoilLayer> truth = parse_case(c.text, c.name, c.directory, kSynthesizeBlocks).layers;
   if (truth.empty())
     throw InvalidInput(c.name + ": [[soil.layers]] is missing: `synthesize soil` needs the soil");
   const id::FallingWeightLoad load;  // the modelled drop: 50 kg from 1 m on a buffered plate
@@ -649,9 +698,9 @@ int synthesize_soil(const CaseText& c, const SynthesizeArgs& args) {
 
 }  // namespace
 
-int run_synthesize(const SynthesizeArgs& args) {
+int synthesize(const SynthesizeOptions& args) {
   const CaseText c = load_case_text(args.case_file);
   return args.what == "track" ? synthesize_track(c, args) : synthesize_soil(c, args);
 }
 
-}  // namespace railvib::app
+}  // namespace railvib::pipeline

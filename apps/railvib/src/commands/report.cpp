@@ -4,8 +4,9 @@
 // reports/railvib_report.py with Debian's python3-matplotlib and python3-numpy; this command finds
 // the script and an interpreter that can run it, runs it, and maps its failures to exit codes.
 //
-// The script: RAILVIB_REPORT_SCRIPT if set, else the source tree's reports/railvib_report.py (a
-// compile definition). The interpreter: RAILVIB_PYTHON if set, else the first of `python3` (PATH)
+// The script: RAILVIB_REPORT_SCRIPT if set, else the installed one beside the program
+// (PREFIX/share/railvib/reports/), else the source tree's reports/railvib_report.py (a compile
+// definition). The interpreter: RAILVIB_PYTHON if set, else the first of `python3` (PATH)
 // and /usr/bin/python3 (Debian's, when PATH holds another one) that imports matplotlib and numpy.
 #include <spdlog/spdlog.h>
 #include <sys/wait.h>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "commands/verb_table.hpp"
 #include "railvib/common/errors.hpp"
 
 namespace railvib::app {
@@ -51,20 +53,32 @@ int shell_exit_code(const std::string& command) {
   return status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string environment_or(const char* name, const std::string& fallback) {
-  const char* value = std::getenv(name);
-  return value != nullptr && *value != '\0' ? std::string(value) : fallback;
-}
-
-/// The report script; std::runtime_error when it is missing.
+/// The report script; std::runtime_error when it is missing. Without RAILVIB_REPORT_SCRIPT: the
+/// installed script beside the program (PREFIX/share/railvib/reports/, `cmake --install`), else the
+/// source tree's.
 fs::path report_script() {
-  const fs::path script = environment_or("RAILVIB_REPORT_SCRIPT", RAILVIB_REPORT_SCRIPT_DEFAULT);
-  if (!fs::is_regular_file(script)) {
-    throw std::runtime_error("the report script " + script.string() +
-                             " is missing (set RAILVIB_REPORT_SCRIPT to reports/railvib_report.py of the "
-                             "railvib sources)");
+  if (const char* chosen = std::getenv("RAILVIB_REPORT_SCRIPT"); chosen != nullptr && *chosen != '\0') {
+    if (!fs::is_regular_file(chosen)) {
+      throw std::runtime_error(
+          std::string("the report script ") + chosen +
+          " (RAILVIB_REPORT_SCRIPT) is missing: set it to reports/railvib_report.py of the "
+          "railvib sources");
+    }
+    return chosen;
   }
-  return script;
+  std::error_code ec;
+  const fs::path program = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path installed =
+      program.parent_path().parent_path() / "share" / "railvib" / "reports" / "railvib_report.py";
+  if (!ec && fs::is_regular_file(installed)) return installed;
+  const fs::path source_tree = RAILVIB_REPORT_SCRIPT_DEFAULT;
+  if (!fs::is_regular_file(source_tree)) {
+    throw std::runtime_error("the report script is missing: neither " + installed.string() + " nor " +
+                             source_tree.string() +
+                             " exists (set RAILVIB_REPORT_SCRIPT to reports/railvib_report.py of the railvib "
+                             "sources)");
+  }
+  return source_tree;
 }
 
 /// The Python interpreter that imports matplotlib and numpy; std::runtime_error naming the Debian
@@ -117,6 +131,16 @@ int run_report(const ReportArgs& args) {
     spdlog::error("install Debian's {} (apt-get install {})", kPackages, kPackages);
   }
   return 1;
+}
+
+VerbAction define_report(CLI::App& command) {
+  auto args = std::make_shared<ReportArgs>();
+  command
+      .add_option("DIR", args->dir,
+                  "A `railvib simulate` run folder (run.json) and/or a `railvib validate` folder "
+                  "(validation.json)")
+      ->required();
+  return [args] { return run_report(*args); };
 }
 
 }  // namespace railvib::app
