@@ -4,6 +4,10 @@
 # the docs (share/doc/railvib/). CPack makes a Debian package of the same (`cpack -G DEB` in the
 # build folder).
 include(CMakePackageConfigHelpers)
+if(RAILVIB_ARCH STREQUAL "native")
+  message(STATUS "railvib: RAILVIB_ARCH=native: an install or package of this build runs on this machine's "
+                 "instruction set only; configure -DRAILVIB_ARCH=x86-64-v2 (or v3) for one meant for others")
+endif()
 
 set(RAILVIB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/railvib)
 install(EXPORT railvibTargets NAMESPACE railvib:: DESTINATION ${RAILVIB_CMAKE_DIR} COMPONENT development)
@@ -20,7 +24,7 @@ install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT program)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT program)
 install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples COMPONENT program)
 install(FILES datasets/brussels_t2000/case.toml datasets/brussels_t2000/PROVENANCE.md
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/railvib/brussels_t2000 COMPONENT program)
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/railvib/datasets/brussels_t2000 COMPONENT program)
 
 if(RAILVIB_BUILD_PYTHON)
   set(RAILVIB_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING

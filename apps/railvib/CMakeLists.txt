@@ -1,7 +1,6 @@
 # The railvib command-line program: a thin client of the pipeline library, one source file per
 # verb (src/commands/), registered in one table (src/commands/verb_table.cpp). The verbs form the
-# library railvib::commands (the Python module's calibrations run them too); main.cpp is the
-# program.
+# library railvib::commands; main.cpp is the program.
 add_library(railvib_commands STATIC
   src/commands/assess.cpp
   src/commands/calibrate.cpp
@@ -13,8 +12,7 @@ add_library(railvib_commands STATIC
   src/commands/soil.cpp
   src/commands/track.cpp
   src/commands/validate.cpp
-  src/commands/verb_table.cpp
-  src/validation_suite.cpp)
+  src/commands/verb_table.cpp)
 add_library(railvib::commands ALIAS railvib_commands)
 target_include_directories(railvib_commands PUBLIC src)
 target_compile_definitions(railvib_commands PUBLIC RAILVIB_VERSION="${PROJECT_VERSION}")
@@ -22,7 +20,7 @@ target_compile_definitions(railvib_commands PUBLIC RAILVIB_VERSION="${PROJECT_VE
 target_compile_definitions(railvib_commands PRIVATE
   RAILVIB_REPORT_SCRIPT_DEFAULT="${PROJECT_SOURCE_DIR}/reports/railvib_report.py")
 target_link_libraries(railvib_commands PUBLIC railvib::pipeline railvib::vehicle_track railvib::halfspace
-                      railvib::soil railvib::validation railvib::metrics railvib::identification railvib::common
+                      railvib::soil railvib::validation railvib::validation_suite railvib::metrics railvib::identification railvib::common
                       nlohmann_json::nlohmann_json CLI11::CLI11 OpenMP::OpenMP_CXX spdlog::spdlog)
 railvib_set_warnings(railvib_commands)
 

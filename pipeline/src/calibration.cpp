@@ -152,7 +152,7 @@ std::string calibrated_case(const CaseText& c, const std::string& what,
 
 void write_outputs(const fs::path& out_file, const std::string& case_text, const nlohmann::json& fit) {
   const fs::path dir = out_file.has_parent_path() ? out_file.parent_path() : fs::path(".");
-  ensure_output_folder(dir, fmt::format("the folder of --out {}", out_file.string()));
+  ensure_output_folder(dir, fmt::format("--out {}: its folder", out_file.string()));
   StagedOutput out(dir);
   out.add(out_file.filename().string(), [&](std::ostream& o) { o << case_text; });
   out.add("fit.json", [&](std::ostream& o) { o << fit.dump(2) << "\n"; });
@@ -549,7 +549,7 @@ void write_readme(StagedOutput& out, const std::string& text) {
 }
 
 int synthesize_track(const CaseText& c, const SynthesizeOptions& args) {
-  const vt::TrackCase track_case = parse_case(c.text, c.name, c.directory, kSynthesizeBlocks).track;
+  const vt::TrackCase track_case = parse_case(c.text, c.name, c.directory, kSynthesizeTrackBlocks).track;
   const vt::TrackModel& truth = track_case.track;
   const vt::ReceptanceOptions& grid = track_case.receptance;
   std::vector<double> f;
@@ -628,7 +628,7 @@ int synthesize_track(const CaseText& c, const SynthesizeOptions& args) {
 }
 
 int synthesize_soil(const CaseText& c, const SynthesizeOptions& args) {
-  const std::vector<SoilLayer> truth = parse_case(c.text, c.name, c.directory, kSynthesizeBlocks).layers;
+  const std::vector<SoilLayer> truth = parse_case(c.text, c.name, c.directory, kSynthesizeSoilBlocks).layers;
   if (truth.empty())
     throw InvalidInput(c.name + ": [[soil.layers]] is missing: `synthesize soil` needs the soil");
   const id::FallingWeightLoad load;  // the modelled drop: 50 kg from 1 m on a buffered plate

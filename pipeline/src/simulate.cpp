@@ -313,6 +313,7 @@ SimulateResult simulate(const Case& c, const SimulateOptions& options) {
   RAILVIB_VERIFY(c.blocks == CaseBlocks::all, "simulate takes a case read whole");
   check_soil_method_inputs(c, options.soil_method);
   const bool sink = !options.out_dir.empty();
+  if (sink) ensure_output_folder(options.out_dir);
   SimulateResult result;
   std::vector<Stage> stages = plan_stages(c, options, result);
   for (const Stage& s : stages) result.stages.push_back(s.record);

@@ -1,6 +1,7 @@
 // The soil stage's folders (soil_stage.hpp): what `railvib halfspace`, `railvib soil` and the soil
 // stage of `railvib simulate` write.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include <complex>
@@ -142,10 +143,12 @@ void write_halfspace_folder(const Case& c, const SoilResponse& r, const std::fil
     });
   }
   out.commit();
-  spdlog::info("wrote {}{}{}{} in {}", r.frf ? "frf.csv" : "",
-               r.frf && r.frf->components ? ", frf_matrix.csv" : "",
-               r.velocity_m_per_s.empty() ? "" : ", receivers.csv", r.converged ? ", convergence.json" : "",
-               dir.string());
+  std::vector<std::string> written;
+  if (r.frf) written.emplace_back("frf.csv");
+  if (r.frf && r.frf->components) written.emplace_back("frf_matrix.csv");
+  if (!r.velocity_m_per_s.empty()) written.emplace_back("receivers.csv");
+  if (r.converged) written.emplace_back("convergence.json");
+  spdlog::info("wrote {} in {}", fmt::join(written, ", "), dir.string());
 }
 
 void write_fe_folder(const SoilResponse& r, std::size_t volume_snapshots, StagedOutput& out,

@@ -40,6 +40,32 @@ toml::table parse_text(const pipeline::Case& c) {
   }
 }
 
+/// The integer of a Python int; InvalidInput when TOML cannot hold it (64 bits).
+long long toml_integer(const std::string& key, const py::handle& value) {
+  try {
+    return value.cast<long long>();
+  } catch (const py::cast_error&) {
+    throw InvalidInput(
+        fmt::format("case: {} = {}: an integer beyond 64 bits", key, py::repr(value).cast<std::string>()));
+  }
+}
+
+/// One element of a list: a string, a bool, an integer or a float; InvalidInput otherwise.
+void append_element(toml::array& a, const std::string& key, const py::handle& e) {
+  if (py::isinstance<py::bool_>(e))
+    a.push_back(e.cast<bool>());
+  else if (py::isinstance<py::str>(e))
+    a.push_back(e.cast<std::string>());
+  else if (py::isinstance<py::int_>(e))
+    a.push_back(toml_integer(key, e));
+  else if (py::isinstance<py::float_>(e))
+    a.push_back(e.cast<double>());
+  else {
+    throw InvalidInput(fmt::format("case: {}: the list element {} is not a number, a string or a bool", key,
+                                   py::repr(e).cast<std::string>()));
+  }
+}
+
 /// A TOML value of a Python bool, str or list of numbers and strings.
 template <class Insert>
 void insert_python_value(const std::string& key, const py::object& value, Insert&& insert) {
@@ -49,14 +75,7 @@ void insert_python_value(const std::string& key, const py::object& value, Insert
     insert(toml::value<std::string>(value.cast<std::string>()));
   } else if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
     toml::array a;
-    for (const auto& e : value) {
-      if (py::isinstance<py::str>(e))
-        a.push_back(e.cast<std::string>());
-      else if (py::isinstance<py::int_>(e))
-        a.push_back(e.cast<long long>());
-      else
-        a.push_back(e.cast<double>());
-    }
+    for (const auto& e : value) append_element(a, key, e);
     insert(std::move(a));
   } else {
     throw InvalidInput(fmt::format("case: {} = {}: give a number, a string, a bool or a list", key,
@@ -71,7 +90,10 @@ void set_node(toml::table& root, const std::string& key, const py::object& value
                        (dot == std::string::npos || bracket > dot);
   if (indexed) {  // "a.b[2]": an entry of an array
     toml::array* array = root.at_path(key.substr(0, bracket)).as_array();
-    const std::size_t index = std::stoul(key.substr(bracket + 1));
+    const std::string digits = key.substr(bracket + 1, key.size() - bracket - 2);
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos)
+      throw InvalidInput(fmt::format("case: '{}': [{}] must be an index 0, 1, 2, ...", key, digits));
+    const std::size_t index = std::stoul(digits);
     if (!array || index >= array->size()) throw InvalidInput(fmt::format("case: no key '{}' to set", key));
     insert_python_value(key, value,
                         [&](auto&& v) { array->replace(array->begin() + static_cast<long>(index), v); });
@@ -98,7 +120,8 @@ void set_case_value(pipeline::Case& c, const std::string& key, const py::object&
                       !py::isinstance<py::bool_>(value);
   if (number) {
     const bool integer = py::isinstance<py::int_>(value);
-    text = with_case_values(c.text, c.source, {{key, value.cast<double>(), integer}});
+    const double x = integer ? static_cast<double>(toml_integer(key, value)) : value.cast<double>();
+    text = with_case_values(c.text, c.source, {{key, x, integer, true}});
   } else {
     toml::table root = parse_text(c);
     set_node(root, key, value);

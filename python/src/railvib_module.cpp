@@ -4,12 +4,15 @@
 // calibrations. Errors are Python exceptions carrying the program's messages: InvalidInput (a
 // ValueError) for bad input, NumericalError (a RuntimeError) when a computation fails. Units are
 // SI, with the unit in every name, as in the program's files.
+#include <fmt/format.h>
 #include <pybind11/complex.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <spdlog/spdlog.h>
+
+#include <cmath>
 
 #include <algorithm>
 #include <filesystem>
@@ -120,6 +123,10 @@ py::dict soil_dict(const pl::SoilResponse& r) {
 /// their positions.
 pl::SoilResponse response_from_arrays(const pl::Case& c, double dt_s, double start_time_s,
                                       const py::dict& velocities) {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s))
+    throw railvib::InvalidInput(fmt::format("assess: dt_s = {}: must be > 0 s", dt_s));
+  if (!std::isfinite(start_time_s))
+    throw railvib::InvalidInput(fmt::format("assess: start_time_s = {}: must be finite", start_time_s));
   pl::SoilResponse r;
   r.dt_s = dt_s;
   r.time_origin_s = start_time_s;
@@ -137,6 +144,13 @@ pl::SoilResponse response_from_arrays(const pl::Case& c, double dt_s, double sta
       throw railvib::InvalidInput("assess: receiver '" + receiver.name +
                                   "': the velocity must have shape (3, samples)");
     const auto v = a.unchecked<2>();
+    if (v.shape(1) < 2)
+      throw railvib::InvalidInput("assess: receiver '" + receiver.name +
+                                  "': a record needs at least two samples");
+    if (!r.velocity_m_per_s.empty() &&
+        static_cast<std::size_t>(v.shape(1)) != r.velocity_m_per_s.front()[0].size())
+      throw railvib::InvalidInput("assess: receiver '" + receiver.name +
+                                  "': every receiver's record must have the same samples");
     std::array<std::vector<double>, 3> rows;
     for (py::ssize_t k = 0; k < 3; ++k) {
       for (py::ssize_t i = 0; i < v.shape(1); ++i) rows[static_cast<std::size_t>(k)].push_back(v(k, i));
@@ -166,8 +180,14 @@ void bind_case(py::module_& m) {
   py::class_<pl::Case>(m, "Case",
                        "A railvib case: every block read and checked; values read and set by key path")
       .def_static(
-          "load", [](const std::string& path) { return pl::read_case(path); }, py::arg("path"),
-          "Reads and checks a case file (TOML)")
+          "load",
+          [](const std::string& path) {
+            if (path.empty())
+              throw railvib::InvalidInput(
+                  "Case.load: give a case file (Case.default() is the embedded case)");
+            return pl::read_case(path);
+          },
+          py::arg("path"), "Reads and checks a case file (TOML)")
       .def_static(
           "default", [] { return pl::parse_case(pl::default_case_text(), pl::default_case_name(), "."); },
           "The embedded Brussels T2000 case")
@@ -222,8 +242,13 @@ void bind_stages(py::module_& m) {
   m.def(
       "halfspace_frf",
       [](const pl::Case& c, std::optional<double> fmax_hz, bool components) {
-        const auto frf =
-            pl::halfspace_frf(c, fmax_hz.value_or(pl::frequency_response_band_hz(c)), components);
+        const double fmax = fmax_hz.value_or(pl::frequency_response_band_hz(c));
+        if (!(fmax > c.halfspace->fmin_hz) || !(fmax <= 1e5)) {
+          throw railvib::InvalidInput(
+              fmt::format("halfspace_frf: fmax_hz = {}: must be in (halfspace.fmin_hz = {}, 1e5] Hz", fmax,
+                          c.halfspace->fmin_hz));
+        }
+        const auto frf = pl::halfspace_frf(c, fmax, components);
         const std::size_t nf = frf.frequency_hz.size(), nr = c.receivers.size();
         py::array_t<std::complex<double>> uz({static_cast<py::ssize_t>(nf), static_cast<py::ssize_t>(nr)});
         auto a = uz.mutable_unchecked<2>();
@@ -249,8 +274,9 @@ void bind_stages(py::module_& m) {
         o.greens = std::move(greens);
         pl::SimulateResult r;
         {
+          const pl::Case copy = c;  // the caller's case may change in another thread meanwhile
           py::gil_scoped_release release;
-          r = pl::simulate(c, o);
+          r = pl::simulate(copy, o);
         }
         py::dict d;
         d["track"] = track_dict(*r.track);
@@ -328,7 +354,14 @@ PYBIND11_MODULE(_railvib, m) {
   m.attr("__version__") = pl::program_version();
   m.attr("git_revision") = pl::git_revision();
   m.def(
-      "set_log_level", [](const std::string& level) { spdlog::set_level(spdlog::level::from_str(level)); },
+      "set_log_level",
+      [](const std::string& level) {
+        if (level != "debug" && level != "info" && level != "warn" && level != "error" && level != "off") {
+          throw railvib::InvalidInput("set_log_level: \"" + level +
+                                      "\": give \"debug\", \"info\", \"warn\", \"error\" or \"off\"");
+        }
+        spdlog::set_level(spdlog::level::from_str(level));
+      },
       py::arg("level"), "The log's level: \"info\" (the default), \"warn\", \"error\" or \"off\"");
   spdlog::set_pattern("railvib: %v");
   bind_case(m);

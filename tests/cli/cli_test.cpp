@@ -677,5 +677,18 @@ TEST(Cli, ValidateDomainSizeWritesItsTablesAndABadKeyLeavesThemIntact) {
   EXPECT_EQ(run("validate --case no-such-study --out " + quoted(out), dir).exit_code, kBadInput);
 }
 
+TEST(Cli, SynthesizeReadsOnlyTheBlocksOfWhatItSynthesizes) {
+  // datasets/synthetic/soil_site.toml holds a soil and no vehicle: `synthesize soil` runs on it,
+  // `synthesize track` needs the vehicle (the control).
+  const fs::path dir = test::temporary_folder("cli_synthesize_blocks");
+  const std::string site = quoted(fs::path(RAILVIB_SOURCE_DIR) / "datasets" / "synthetic" / "soil_site.toml");
+  const RunResult soil = run("-q synthesize soil " + site + " --out " + quoted(dir / "soil"), dir);
+  EXPECT_EQ(soil.exit_code, kSuccess) << soil.err;
+  EXPECT_TRUE(fs::exists(dir / "soil" / "ppv.csv"));
+  const RunResult track = run("-q synthesize track " + site + " --out " + quoted(dir / "track"), dir);
+  EXPECT_EQ(track.exit_code, kBadInput);
+  EXPECT_THAT(track.err, HasSubstr("[vehicle]"));
+}
+
 }  // namespace
 }  // namespace railvib

@@ -75,6 +75,28 @@ void expect_same_files(const fs::path& run, const fs::path& reference,
   }
 }
 
+/// The largest relative difference of the numbers at the same key paths of two JSON documents,
+/// leaving out wall times (the runs' own) and strings.
+void largest_number_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path,
+                               double& worst, std::string& where) {
+  if (a.is_object() && b.is_object()) {
+    for (const auto& [k, v] : a.items()) {
+      if (k == "wall_time_s" || !b.contains(k)) continue;
+      largest_number_difference(v, b[k], path + "/" + k, worst, where);
+    }
+  } else if (a.is_array() && b.is_array() && a.size() == b.size()) {
+    for (std::size_t i = 0; i < a.size(); ++i)
+      largest_number_difference(a[i], b[i], path + "[" + std::to_string(i) + "]", worst, where);
+  } else if (a.is_number() && b.is_number()) {
+    const double u = a.get<double>(), v = b.get<double>();
+    const double d = u == v ? 0.0 : std::abs(u - v) / std::max(std::abs(u), std::abs(v));
+    if (d > worst) {
+      worst = d;
+      where = path;
+    }
+  }
+}
+
 const std::vector<std::string> kTrackFiles{"track/sleeper_forces.csv", "track/sleepers.csv",
                                            "track/vehicle.csv", "track/summary.json", "track/run.json"};
 const std::vector<std::string> kMetricsFiles{"metrics.json", "third_octave.csv", "spectra.csv", "kb_f.csv",
@@ -100,6 +122,20 @@ TEST(RunFolder, TheHalfspaceRunInMemoryEqualsTheStagesRunThroughFiles) {
         "/resolved_case/soil/receivers", "/resolved_case/soil/fe_summary", "/band_limit/band_limit_hz",
         "/band_limit/convergence/sequence_hz", "/case_text"}) {
     EXPECT_TRUE(keys.count(key)) << key;
+  }
+  // Today's run against the JSON files of the last run folder made by the stages' file hand-off
+  // (tests/cli/reference_run/README.md): the same keys, the numbers to 1e-7 relative.
+  const fs::path reference = fs::path(RAILVIB_SOURCE_DIR) / "tests" / "cli" / "reference_run";
+  for (const char* f :
+       {"metrics.json", "run.json", "track/summary.json", "track/run.json", "soil/convergence.json"}) {
+    SCOPED_TRACE(f);
+    EXPECT_EQ(key_paths(dir / "memory" / f), key_paths(reference / f));
+    double worst = 0.0;
+    std::string where;
+    largest_number_difference(nlohmann::json::parse(read_text(dir / "memory" / f)),
+                              nlohmann::json::parse(read_text(reference / f)), "", worst, where);
+    if (std::string(f) == "run.json") continue;  // its numbers include the threads and the case's text
+    EXPECT_LE(worst, 1e-7) << where;
   }
   // Control: another speed gives other velocities.
   write_text(dir / "fast.toml", with_key(shipped_case(), "speed_m_per_s", "11.0"));

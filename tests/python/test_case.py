@@ -66,3 +66,42 @@ def test_a_malformed_case_file_raises_invalid_input(tmp_path):
     bad.write_text("[vehicle\nspeed_m_per_s = 1\n")
     with pytest.raises(railvib.InvalidInput, match="broken.toml"):
         railvib.Case.load(str(bad))
+
+
+def test_hostile_values_raise_invalid_input_with_the_key():
+    case = railvib.Case.default()
+    for key, value, words in [
+        ("soil.layers[abc].damping_ratio", 0.01, "must be an index"),
+        ("vehicle.speed_m_per_s", 10**400, "beyond 64 bits"),
+        ("track.sleeper_count", 2**70, "beyond 64 bits"),
+        ("contact.law", [{"a": 1}], "not a number, a string or a bool"),
+        ("contact.law", None, "give a number, a string, a bool or a list"),
+    ]:
+        with pytest.raises(railvib.InvalidInput, match=re.escape(words)):
+            case[key] = value
+    # An exact number: what is set is what is read back.
+    case["vehicle.speed_m_per_s"] = 50 / 3.6
+    assert case["vehicle.speed_m_per_s"] == 50 / 3.6
+    with pytest.raises(railvib.InvalidInput, match="set_log_level"):
+        railvib.set_log_level("loud")
+    with pytest.raises(railvib.InvalidInput, match="Case.load"):
+        railvib.Case.load("")
+
+
+def test_assess_and_halfspace_frf_refuse_what_they_cannot_use():
+    import numpy as np
+
+    case = railvib.Case.default()
+    with pytest.raises(railvib.InvalidInput, match="at least two samples"):
+        railvib.assess(case, 1e-3, {"R2": np.zeros((3, 1))})
+    with pytest.raises(railvib.InvalidInput, match="shape"):
+        railvib.assess(case, 1e-3, {"R2": np.zeros((2, 100))})
+    with pytest.raises(railvib.InvalidInput, match="same samples"):
+        railvib.assess(case, 1e-3, {"R2": np.zeros((3, 100)), "R4": np.zeros((3, 90))})
+    with pytest.raises(railvib.InvalidInput, match="dt_s"):
+        railvib.assess(case, float("nan"), {"R2": np.zeros((3, 100))})
+    with pytest.raises(railvib.InvalidInput, match="not among"):
+        railvib.assess(case, 1e-3, {"R99": np.zeros((3, 100))})
+    for fmax in (float("nan"), -5.0, 0.0, 1e30):
+        with pytest.raises(railvib.InvalidInput, match="fmax_hz"):
+            railvib.halfspace_frf(case, fmax_hz=fmax)

@@ -11,3 +11,10 @@ railvib_add_test(lysmer_absorption_tests
   LIBS railvib::validation railvib::common nlohmann_json::nlohmann_json
   LABELS accuracy
   TIMEOUT 300)
+
+# The suite's runner in-process: one quick case (domain-size, about 7 s) and a refused case file.
+railvib_add_test(validation_suite_runner_tests
+  SOURCES suite_test.cpp
+  LIBS railvib::validation_suite railvib::common nlohmann_json::nlohmann_json GTest::gmock
+  LABELS accuracy
+  TIMEOUT 300)

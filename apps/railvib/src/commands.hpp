@@ -1,7 +1,6 @@
-// The verbs of railvib as functions (commands/<verb>.cpp), for main's table (verb_table.hpp) and
-// for the validation suite, which runs some of them in-process. Each returns the process exit
-// code; errors propagate as exceptions and are mapped to exit codes in main (InvalidInput 2,
-// others 1).
+// The verbs of railvib as functions (commands/<verb>.cpp), for main's table (verb_table.hpp); the
+// options of the verbs that are the pipeline's or the validation suite's are theirs. Each returns the process
+// exit code; errors propagate as exceptions and are mapped to exit codes in main (InvalidInput 2, others 1).
 #pragma once
 
 #include <filesystem>
@@ -9,6 +8,7 @@
 #include <string>
 
 #include "railvib/pipeline/calibration.hpp"
+#include "railvib/validation/suite.hpp"
 
 namespace railvib::app {
 
@@ -46,12 +46,7 @@ struct SoilArgs {
   double default_snapshot_interval_s = 0.0;
 };
 
-struct ValidateArgs {
-  std::string case_name;  ///< one validation case (validation_case_names()); empty: every case
-  std::string case_file;  ///< optional: the soil ([[soil.layers]]) and a [domain_size] block
-  std::string out_dir;
-  bool quick = false;  ///< the CI variant: fewer frequencies and domain sizes
-};
+using ValidateArgs = validation::SuiteOptions;
 
 struct SimulateArgs {
   std::string case_file;  ///< empty: the embedded default case

@@ -29,7 +29,11 @@ std::vector<Step> parse_path(const std::string& path) {
     if (i < path.size() && path[i] == '[') {
       const std::size_t close = path.find(']', i);
       if (close == std::string::npos) throw InvalidInput("case key path '" + path + "': unclosed '['");
-      steps.push_back({"", std::stoi(path.substr(i + 1, close - i - 1))});
+      const std::string index = path.substr(i + 1, close - i - 1);
+      if (index.empty() || index.size() > 9 || index.find_first_not_of("0123456789") != std::string::npos) {
+        throw InvalidInput("case key path '" + path + "': [" + index + "] must be an index 0, 1, 2, ...");
+      }
+      steps.push_back({"", std::stoi(index)});
       i = close + 1;
     }
     if (i < path.size() && path[i] == '.') ++i;
@@ -50,9 +54,15 @@ std::size_t offset_of(const std::vector<std::size_t>& starts, const toml::source
 }
 
 std::string number_text(const CaseValue& v) {
-  if (v.integer) return fmt::format("{}", std::llround(v.value));
+  if (v.integer) {
+    if (!(std::abs(v.value) < 9.2e18)) {
+      throw InvalidInput(
+          fmt::format("case key '{}' = {}: not an integer TOML can hold", v.key_path, v.value));
+    }
+    return fmt::format("{}", std::llround(v.value));
+  }
   const double value = v.value;
-  std::string s = fmt::format("{:.10g}", value);
+  std::string s = v.exact ? fmt::format("{}", value) : fmt::format("{:.10g}", value);
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float, not an integer
   return s;
 }

@@ -105,12 +105,18 @@ std::size_t SuperpositionSpectra::kept_samples() const {
 void SuperpositionSpectra::use_cache(std::shared_ptr<SuperpositionGreensCache> cache) {
   RAILVIB_VERIFY(evaluated_bins_ == 0, "use_cache before the first extend_to");
   cache_ = std::move(cache);
-  if (!cache_) return;
+  if (cache_) claim_cache();
+}
+
+void SuperpositionSpectra::claim_cache() {
   SuperpositionGreensCache::Key key{profile_, footprint_, offsets_, options_, omega_};
-  if (cache_->key_ == key) return;
-  cache_->key_ = std::move(key);
-  cache_->columns_.assign(omega_.size(), {});
-  cache_->filled_.assign(omega_.size(), 0);
+  if (!(cache_->key_ == key)) {
+    cache_->key_ = std::move(key);
+    cache_->columns_.assign(omega_.size(), {});
+    cache_->filled_.assign(omega_.size(), 0);
+    ++cache_->generation_;
+  }
+  cache_generation_ = cache_->generation_;
 }
 
 void SuperpositionSpectra::extend_to(double band_limit_hz) {
@@ -121,6 +127,7 @@ void SuperpositionSpectra::extend_to(double band_limit_hz) {
   const std::size_t bins = plan_for(band_limit_hz).bins();
   std::exception_ptr failure;
   const auto first = static_cast<long>(evaluated_bins_), last = static_cast<long>(bins);
+  if (cache_ && cache_->generation_ != cache_generation_) claim_cache();  // another superposition re-keyed it
   if (cache_) {
     for (long k = first; k < last; ++k) {
       if (cache_->filled_[static_cast<std::size_t>(k)])
@@ -140,7 +147,7 @@ void SuperpositionSpectra::extend_to(double band_limit_hz) {
         computed.reserve(flex.size());
         for (const auto& f : flex) computed.emplace_back(f.col(2));
         if (cache_) {
-          cache_->columns_[kk] = computed;
+          cache_->columns_[kk] = computed;  // a copy: `computed` serves this bin below
           cache_->filled_[kk] = 1;
         }
       }

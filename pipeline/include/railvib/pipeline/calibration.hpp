@@ -16,10 +16,13 @@
 
 namespace railvib::pipeline {
 
-/// The case blocks each reads: the track's, the soil layers; synthesize reads both.
+/// The case blocks each reads: the track's, the soil layers; synthesize the one or the other by
+/// what it synthesizes (kSynthesizeBlocks: their union, for the verb table).
 inline constexpr CaseBlocks kCalibrateTrackBlocks = CaseBlocks::vehicle_track;
 inline constexpr CaseBlocks kCalibrateSoilBlocks = CaseBlocks::soil;
-inline constexpr CaseBlocks kSynthesizeBlocks = CaseBlocks::vehicle_track | CaseBlocks::soil;
+inline constexpr CaseBlocks kSynthesizeTrackBlocks = CaseBlocks::vehicle_track;
+inline constexpr CaseBlocks kSynthesizeSoilBlocks = CaseBlocks::soil;
+inline constexpr CaseBlocks kSynthesizeBlocks = kSynthesizeTrackBlocks | kSynthesizeSoilBlocks;
 
 struct CalibrateTrackOptions {
   std::string case_file;        ///< empty: the embedded default case

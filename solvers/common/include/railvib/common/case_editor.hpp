@@ -14,10 +14,12 @@ struct CaseValue {
   std::string key_path;
   double value = 0.0;
   bool integer = false;  ///< written as a TOML integer (the value rounded), e.g. a count
+  /// Written in the shortest form that reads back to the same double (else 10 significant digits).
+  bool exact = false;
 };
 
 /// `text` (a TOML case; `source_name` for messages) with every value of `values` replaced in
-/// place: the number is written with 10 significant digits where the old value stood, the rest
+/// place: the number is written with 10 significant digits (or exactly) where the old value stood, the rest
 /// of its line (a comment) kept. A key that is absent is inserted as a new line right after its
 /// table's header, and a table that is absent is appended. Throws InvalidInput when the text is
 /// not valid TOML, a path's table is an inline table or a path does not lead to a table.

@@ -77,6 +77,7 @@ class SuperpositionGreensCache {
   std::vector<std::vector<Eigen::Vector3cd>> columns_;  ///< [bin][offset]: the vertical load's column
   std::vector<char> filled_;                            ///< [bin]
   std::size_t reused_ = 0, evaluated_ = 0;
+  std::size_t generation_ = 0;  ///< counts the refills: a superposition whose key left re-keys it
 };
 
 /// How the spectra of a superposition become time histories. The defaults are those of
@@ -129,6 +130,8 @@ class SuperpositionSpectra {
   /// The output samples kept: the record (preloaded) or the settled window (from rest), at most
   /// SuperpositionSynthesis::kept_duration_s.
   [[nodiscard]] std::size_t kept_samples() const;
+  /// The cache keyed to this superposition (emptied when it held another's).
+  void claim_cache();
 
   std::vector<SoilLayer> profile_;
   VerticalLoads::Start start_;
@@ -143,6 +146,7 @@ class SuperpositionSpectra {
   SurfaceLoad footprint_;
   std::vector<Eigen::Vector2d> offsets_;
   std::shared_ptr<SuperpositionGreensCache> cache_;
+  std::size_t cache_generation_ = 0;
   std::size_t evaluated_bins_ = 0;
   std::vector<std::array<std::vector<std::complex<double>>, 3>> spectrum_;  ///< [j][c][k]
 };

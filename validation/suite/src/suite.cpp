@@ -1,8 +1,6 @@
-// `railvib validate --out DIR [--quick] [--case NAME]`: the validation cases of railvib, each with
-// its criteria and a pass/fail, collected in DIR/validation.json (validation/case_report.hpp) for
-// `railvib report`. The soil cases live in the validation library; the two cases that chain the
-// program's own commands (the tram case: `simulate` with both soil methods; the calibration
-// round trip: `synthesize` then `calibrate`) are composed here.
+// The validation suite (suite.hpp): the cases that run the whole chain (the tram case: simulate with
+// both soil methods; the calibration round trip: synthesize, then calibrate), the domain-size
+// case, and the suite's loop and record.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -20,7 +18,6 @@
 #include <utility>
 #include <vector>
 
-#include "commands.hpp"
 #include "railvib/common/case_editor.hpp"
 #include "railvib/common/case_reader.hpp"
 #include "railvib/common/csv.hpp"
@@ -30,18 +27,18 @@
 #include "railvib/common/timing.hpp"
 #include "railvib/metrics/peak.hpp"
 #include "railvib/metrics/third_octave.hpp"
+#include "railvib/pipeline/calibration.hpp"
 #include "railvib/pipeline/case.hpp"
+#include "railvib/pipeline/simulate.hpp"
 #include "railvib/pipeline/track_stage.hpp"
 #include "railvib/validation/case_report.hpp"
 #include "railvib/validation/domain_size_study.hpp"
 #include "railvib/validation/soil_cases.hpp"
-#include "validation_suite.hpp"
+#include "railvib/validation/suite.hpp"
 
-namespace railvib::app {
+namespace railvib::validation {
 
 namespace fs = std::filesystem;
-using validation::CaseReport;
-using validation::FigureSpec;
 
 namespace {
 
@@ -184,8 +181,10 @@ VehicleSpectra vehicle_spectra(const std::string& original, const std::string& n
   write_text(dir / (reference + ".toml"), reference_text);
   for (const std::string& run : {folder, reference}) {
     spdlog::info("tram: track over {} s for the vehicle's spectra ({})", kVehicleSpectraRecordS, run);
-    if (run_track({(dir / (run + ".toml")).string(), (dir / run).string()}) != 0)
-      throw NumericalError(fmt::format("tram: the {} s track run {} failed", kVehicleSpectraRecordS, run));
+    const pipeline::Case c =
+        pipeline::read_case((dir / (run + ".toml")).string(), pipeline::CaseBlocks::vehicle_track);
+    const pipeline::TrackRun track = pipeline::run_track(c);
+    pipeline::write_track_folder(c, track, "railvib track", track.wall_time_s, dir / run);
   }
   const nlohmann::json summary = nlohmann::json::parse(read_text_file(dir / folder / "summary.json"));
   const auto modes = summary["vehicle_modes_hz"].get<std::vector<double>>();  // bounce, bogie bounce, pitch
@@ -254,6 +253,8 @@ FigureSpec time_history_figure(std::string id, std::string title, std::string cs
   return f;
 }
 
+}  // namespace
+
 CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir, bool quick) {
   const auto start = std::chrono::steady_clock::now();
   CaseReport report;
@@ -281,12 +282,10 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   const double sleeper_spacing = case_number(text, name, "track", "sleeper_spacing_m");
   for (const char* method : {"halfspace", "fe"}) {
     spdlog::info("tram: simulate --soil-method {}", method);
-    SimulateArgs args;
-    args.case_file = (dir / "case.toml").string();
-    args.out_dir = (dir / method).string();
-    args.soil_method = method;
-    if (run_simulate(args) != 0)
-      throw NumericalError(fmt::format("tram: simulate --soil-method {} failed", method));
+    pipeline::SimulateOptions options;
+    options.out_dir = dir / method;
+    options.soil_method = method;
+    (void)pipeline::simulate(pipeline::read_case((dir / "case.toml").string()), options);
   }
   // (1) The two soil methods at 2 m and 8 m: PPV and 1/3-octave levels of each component.
   const Velocities hs = read_velocities(dir / "halfspace" / "soil" / "receivers.csv");
@@ -298,16 +297,16 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   std::vector<std::string> level_header{"band_nominal_hz"};
   std::vector<std::vector<double>> level_columns;
   for (const std::string receiver : {"R2", "R8"}) {
-    report.criteria.push_back(
-        validation::ratio_within(fmt::format("{}: vector-sum PPV FE/halfspace", receiver),
-                                 vector_peak(fe, receiver) / vector_peak(hs, receiver), kTramPpvTolerance));
+    report.criteria.push_back(ratio_within(fmt::format("{}: vector-sum PPV FE/halfspace", receiver),
+                                           vector_peak(fe, receiver) / vector_peak(hs, receiver),
+                                           kTramPpvTolerance));
     for (const char axis : {'z', 'y'}) {
       const std::string key = fmt::format("{}_v{}_m_per_s", receiver, axis);
       const auto& a = fe.table.column(key);
       const auto& b = hs.table.column(key);
-      report.criteria.push_back(
-          validation::ratio_within(fmt::format("{}: PPV v_{} FE/halfspace", receiver, axis),
-                                   metrics::peak_value(a) / metrics::peak_value(b), kTramPpvTolerance));
+      report.criteria.push_back(ratio_within(fmt::format("{}: PPV v_{} FE/halfspace", receiver, axis),
+                                             metrics::peak_value(a) / metrics::peak_value(b),
+                                             kTramPpvTolerance));
       const auto la = band_levels_db(a, fe.dt_s, bands);
       const auto lb = band_levels_db(b, hs.dt_s, bands);
       const double strongest = *std::max_element(lb.begin(), lb.end());
@@ -317,7 +316,7 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
         worst_all = std::max(worst_all, d);
         if (lb[k] >= strongest - kTramSignificantBandDb) worst = std::max(worst, d);
       }
-      report.criteria.push_back(validation::at_most(
+      report.criteria.push_back(at_most(
           fmt::format(
               "{}: largest |ΔL| of v_{} over the 1/3-octave bands {}-{} Hz within {} dB of the strongest "
               "(every band: {:.1f} dB)",
@@ -337,7 +336,7 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   const double t_front = time_of_peak(vehicle, "front_contact_force_n");
   const double t_rear = time_of_peak(vehicle, "rear_contact_force_n");
   const double step = vehicle.column("time_s")[1] - vehicle.column("time_s")[0];
-  report.criteria.push_back(validation::at_most(
+  report.criteria.push_back(at_most(
       fmt::format(
           "|(t_rear - t_front) - L/V| of the contact-force peaks ({:.4f} s - {:.4f} s; L/V = {:.4f} s)",
           t_rear, t_front, wheelbase / speed),
@@ -355,17 +354,17 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
   const SpectralPeak body_bounce = spectral_peak(spectra.carbody, 0.5 * bounce, 1.5 * bounce);
   const std::string motor_window = fmt::format("free vibration from {:.3f} s to {:.1f} s, Blackman-Harris",
                                                t_rear, kVehicleSpectraRecordS);
-  report.criteria.push_back(validation::ratio_within(
+  report.criteria.push_back(ratio_within(
       fmt::format("motor acceleration ({}): spectral peak near the pitch mode ({:.2f} Hz) / {:.2f} Hz "
                   "(standing {:.1f}x above the interval's ends)",
                   motor_window, motor_pitch.frequency_hz, pitch, motor_pitch.prominence),
       motor_pitch.frequency_hz / pitch, kModeFrequencyTolerance));
-  report.criteria.push_back(validation::ratio_within(
+  report.criteria.push_back(ratio_within(
       fmt::format("motor acceleration ({}): spectral peak near the bounce mode ({:.2f} Hz) / {:.2f} Hz "
                   "(standing {:.1f}x above the interval's ends)",
                   motor_window, motor_bounce.frequency_hz, bounce, motor_bounce.prominence),
       motor_bounce.frequency_hz / bounce, kModeFrequencyTolerance));
-  report.criteria.push_back(validation::ratio_within(
+  report.criteria.push_back(ratio_within(
       fmt::format(
           "carbody acceleration (Hann over {:.1f} s): spectral peak near the bounce mode ({:.2f} Hz) / "
           "{:.2f} Hz (standing {:.1f}x above the interval's ends)",
@@ -381,7 +380,7 @@ CaseReport run_tram_case(const std::string& case_file, const fs::path& suite_dir
                       name, dir, "track_long_heavy_carbody", t_rear, kControlSpectraVelocityToleranceMPerS);
   const SpectralPeak heavy_bounce =
       spectral_peak(heavy.motor_free, 0.5 * heavy.bounce_hz, 1.5 * heavy.bounce_hz);
-  report.criteria.push_back(validation::ratio_within(
+  report.criteria.push_back(ratio_within(
       fmt::format("control, carbody mass doubled (velocity atol {:g} m/s): the motor's peak near the bounce "
                   "({:.2f} Hz) follows the new bounce {:.2f} Hz (the nominal bounce is {:.2f} Hz)",
                   kControlSpectraVelocityToleranceMPerS, heavy_bounce.frequency_hz, heavy.bounce_hz, bounce),
@@ -527,26 +526,26 @@ CaseReport run_calibration_case(const fs::path& suite_dir) {
   const std::string name = pipeline::default_case_name();
   const std::string truth = pipeline::default_case_text();
   // Track: receptance with 2 % / 2° noise (seed 1), the start 50 % off in every parameter.
-  SynthesizeArgs synth;
+  pipeline::SynthesizeOptions synth;
   synth.what = "track";
   synth.out_dir = (dir / "track" / "data").string();
   fs::create_directories(dir / "track");
-  if (run_synthesize(synth) != 0) throw NumericalError("calibration: synthesize track failed");
+  (void)pipeline::synthesize(synth);
   const char* track_keys[] = {"railpad_stiffness_n_per_m", "railpad_damping_n_s_per_m",
                               "ballast_stiffness_n_per_m", "ballast_damping_n_s_per_m"};
   std::vector<CaseValue> off;
   for (const char* k : track_keys)
     off.push_back({fmt::format("track.{}", k), 1.5 * case_number(truth, name, "track", k)});
   write_text(dir / "track" / "start.toml", with_case_values(truth, name, off));
-  CalibrateTrackArgs track;
+  pipeline::CalibrateTrackOptions track;
   track.case_file = (dir / "track" / "start.toml").string();
   track.receptance_file = (dir / "track" / "data" / "receptance.csv").string();
   track.out_file = (dir / "track" / "calibrated.toml").string();
-  if (run_calibrate_track(track) != 0) throw NumericalError("calibration: calibrate track failed");
+  (void)pipeline::calibrate_track(track);
   const std::string track_cal = read_text_file(dir / "track" / "calibrated.toml");
   for (const char* k : track_keys) {
     const bool damping = std::string(k).find("damping") != std::string::npos;
-    report.criteria.push_back(validation::ratio_within(
+    report.criteria.push_back(ratio_within(
         fmt::format("track: fitted/true {} (from 50 % off)", k),
         case_number(track_cal, "calibrated.toml", "track", k) / case_number(truth, name, "track", k),
         damping ? 0.10 : 0.03));
@@ -567,30 +566,28 @@ CaseReport run_calibration_case(const fs::path& suite_dir) {
   synth.what = "soil";
   synth.case_file = (dir / "soil" / "truth_case.toml").string();
   synth.out_dir = (dir / "soil" / "data").string();
-  if (run_synthesize(synth) != 0) throw NumericalError("calibration: synthesize soil failed");
+  (void)pipeline::synthesize(synth);
   write_text(dir / "soil" / "start.toml",
              with_case_values(soil_truth, name,
                               {{"soil.layers[0].thickness_m", 1.3 * layers[0].thickness_m},
                                {"soil.layers[0].youngs_modulus_pa", 1.4 * layers[0].youngs_modulus_pa},
                                {"soil.layers[1].youngs_modulus_pa", 0.7 * layers[1].youngs_modulus_pa}}));
-  CalibrateSoilArgs soil;
+  pipeline::CalibrateSoilOptions soil;
   soil.case_file = (dir / "soil" / "start.toml").string();
   soil.ppv_file = (dir / "soil" / "data" / "ppv.csv").string();
   soil.force_file = (dir / "soil" / "data" / "force.csv").string();
   soil.out_file = (dir / "soil" / "calibrated.toml").string();
-  if (run_calibrate_soil(soil) != 0) throw NumericalError("calibration: calibrate soil failed");
+  (void)pipeline::calibrate_soil(soil);
   CaseDocument calibrated =
       CaseDocument::parse_string(read_text_file(dir / "soil" / "calibrated.toml"), "calibrated.toml");
   CaseTable calibrated_root = calibrated.root();
   const auto fitted = read_soil_layers(calibrated_root);
-  report.criteria.push_back(
-      validation::ratio_within("soil: fitted/true top-layer modulus",
-                               fitted[0].youngs_modulus_pa / layers[0].youngs_modulus_pa, 0.05));
-  report.criteria.push_back(validation::ratio_within("soil: fitted/true top-layer thickness",
-                                                     fitted[0].thickness_m / layers[0].thickness_m, 0.10));
-  report.criteria.push_back(
-      validation::ratio_within("soil: fitted/true halfspace modulus",
-                               fitted[1].youngs_modulus_pa / layers[1].youngs_modulus_pa, 0.10));
+  report.criteria.push_back(ratio_within("soil: fitted/true top-layer modulus",
+                                         fitted[0].youngs_modulus_pa / layers[0].youngs_modulus_pa, 0.05));
+  report.criteria.push_back(ratio_within("soil: fitted/true top-layer thickness",
+                                         fitted[0].thickness_m / layers[0].thickness_m, 0.10));
+  report.criteria.push_back(ratio_within("soil: fitted/true halfspace modulus",
+                                         fitted[1].youngs_modulus_pa / layers[1].youngs_modulus_pa, 0.10));
   report.summary =
       "`railvib synthesize` makes SYNTHETIC measurements of the shipped case (track receptance with 2 % "
       "magnitude and 2 degree phase noise; falling-weight PPV of the independent broadband reference, the "
@@ -616,19 +613,19 @@ CaseReport run_domain_size_case(const std::string& case_file, const fs::path& su
   report.paper_figure = "Fig. 4";
   report.folder = "domain_size";
   const auto spec = domain_size_spec(case_file, quick);
-  const auto study = validation::run_domain_size_study(
-      spec, [](const std::string& line) { spdlog::info("domain-size: {}", line); });
-  validation::write_domain_size_study(study, suite_dir / report.folder);
+  const auto study =
+      run_domain_size_study(spec, [](const std::string& line) { spdlog::info("domain-size: {}", line); });
+  write_domain_size_study(study, suite_dir / report.folder);
   print_domain_size_tables(spec, study);
-  const auto verdict = validation::judge_domain_size_study(study);
-  report.criteria.push_back(validation::at_most(
-      fmt::format("frequency domain, T_d >= 3 lambda_R: worst |u_z| error of the best border ({})",
-                  validation::border_name(verdict.best_border)),
-      verdict.best_border_worst_error, validation::kFrequencyTolerance));
+  const auto verdict = judge_domain_size_study(study);
+  report.criteria.push_back(
+      at_most(fmt::format("frequency domain, T_d >= 3 lambda_R: worst |u_z| error of the best border ({})",
+                          border_name(verdict.best_border)),
+              verdict.best_border_worst_error, kFrequencyTolerance));
   if (!study.time.empty()) {  // a [domain_size] block may switch the time domain off
     const double dashpots_from =
         verdict.time_passes_from.empty() ? std::nan("") : verdict.time_passes_from.front();
-    report.criteria.push_back(validation::at_most(
+    report.criteria.push_back(at_most(
         "time domain, the paper's border (dashpots): smallest T_d / lambda_R from which every larger domain "
         "passes",
         std::isnan(dashpots_from) ? std::numeric_limits<double>::infinity() : dashpots_from, 2.0));
@@ -641,14 +638,14 @@ CaseReport run_domain_size_case(const std::string& case_file, const fs::path& su
   f.csv = "domain_size/table_frequency.csv";
   f.x = "domain_size_rayleigh_wavelengths";
   for (const auto b : spec.frequency_borders) {
-    f.y.push_back(fmt::format("worst_error_{}_{:g}m", validation::border_name(b), far));
-    f.labels.push_back(validation::border_name(b));
+    f.y.push_back(fmt::format("worst_error_{}_{:g}m", border_name(b), far));
+    f.labels.push_back(border_name(b));
   }
   f.xlabel = "domain size T_d / lambda_R";
   f.ylabel = "worst | |u_FE| / |u_ref| - 1 |";
   f.yscale = "log";
   f.kind = "scatter";
-  f.hlines = {{validation::kFrequencyTolerance, "5 % criterion"}};
+  f.hlines = {{kFrequencyTolerance, "5 % criterion"}};
   report.figures.push_back(f);
   if (!study.time.empty()) {
     FigureSpec t;
@@ -662,7 +659,7 @@ CaseReport run_domain_size_case(const std::string& case_file, const fs::path& su
     t.xlabel = "domain size T_d / lambda_R";
     t.ylabel = "ratio";
     t.kind = "scatter";
-    t.hlines = {{validation::kMinimumCorrelation, "correlation criterion"}};
+    t.hlines = {{kMinimumCorrelation, "correlation criterion"}};
     report.figures.push_back(t);
   }
   report.summary = verdict.conclusion;
@@ -670,25 +667,23 @@ CaseReport run_domain_size_case(const std::string& case_file, const fs::path& su
   return report;
 }
 
-}  // namespace
-
 const std::vector<std::string>& validation_case_names() {
   static const std::vector<std::string> names{
       "lamb", "fe-halfspace", "domain-size", "lysmer-absorption", "falling-weight", "tram", "calibration"};
   return names;
 }
 
-int run_validation_suite(const ValidateArgs& args) {
+int run_validation_suite(const SuiteOptions& args) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path dir(args.out_dir);
   ensure_output_folder(dir);
   const auto progress = [](const std::string& line) { spdlog::info("{}", line); };
   const std::vector<std::pair<std::string, std::function<CaseReport()>>> cases{
-      {"lamb", [&] { return validation::run_lamb_case(dir, args.quick, progress); }},
-      {"fe-halfspace", [&] { return validation::run_fe_halfspace_case(dir, args.quick, progress); }},
+      {"lamb", [&] { return run_lamb_case(dir, args.quick, progress); }},
+      {"fe-halfspace", [&] { return run_fe_halfspace_case(dir, args.quick, progress); }},
       {"domain-size", [&] { return run_domain_size_case(args.case_file, dir, args.quick); }},
       {"lysmer-absorption", [&] { return run_lysmer_absorption_case(dir, args.quick); }},
-      {"falling-weight", [&] { return validation::run_falling_weight_case(dir, args.quick, progress); }},
+      {"falling-weight", [&] { return run_falling_weight_case(dir, args.quick, progress); }},
       {"tram", [&] { return run_tram_case(args.case_file, dir, args.quick); }},
       {"calibration", [&] { return run_calibration_case(dir); }}};
   std::vector<CaseReport> reports;
@@ -706,7 +701,7 @@ int run_validation_suite(const ValidateArgs& args) {
       r.name = name;
       r.title = name;
       r.summary = fmt::format("the case did not run to completion: {}", e.what());
-      r.criteria.push_back(validation::at_least("ran to completion", 0.0, 1.0));
+      r.criteria.push_back(at_least("ran to completion", 0.0, 1.0));
       r.wall_time_s = seconds_since(case_start);
       spdlog::error("validation case {}: {}", name, e.what());
     }
@@ -717,12 +712,12 @@ int run_validation_suite(const ValidateArgs& args) {
     }
     reports.push_back(std::move(r));
   }
-  validation::SuiteInfo info;
-  info.version = RAILVIB_VERSION;
+  SuiteInfo info;
+  info.version = pipeline::program_version();
   info.git_revision = pipeline::git_revision();
   info.quick = args.quick;
   info.wall_time_s = seconds_since(start);
-  validation::write_validation_json(reports, info, dir);
+  write_validation_json(reports, info, dir);
   std::size_t passed = 0;
   std::printf("%-20s %-10s %-8s %s\n", "case", "figure", "result", "wall time");
   for (const auto& r : reports) {
@@ -735,4 +730,4 @@ int run_validation_suite(const ValidateArgs& args) {
   return passed == reports.size() ? 0 : 1;
 }
 
-}  // namespace railvib::app
+}  // namespace railvib::validation
