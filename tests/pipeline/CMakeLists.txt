@@ -9,3 +9,10 @@ railvib_add_test(pipeline_accuracy_tests
   LIBS railvib::pipeline railvib::vehicle_track railvib::halfspace railvib::metrics railvib::test_support
   LABELS accuracy
   TIMEOUT 300)
+
+# The chain in memory on one and four threads: the same numbers bit for bit (about 10 s).
+railvib_add_test(pipeline_threads_tests
+  SOURCES simulate_threads_test.cpp
+  LIBS railvib::pipeline railvib::common OpenMP::OpenMP_CXX
+  LABELS accuracy
+  TIMEOUT 300)
